@@ -1,0 +1,20 @@
+//! icecrush: ice loads in ship / bergy-bit collisions with R.E. Gagnon's IceCrush
+//! process-surface model (Cold Regions Science and Technology 65(3), 2011).
+//!
+//! The modules follow the physics; see `docs/architecture.md`:
+//! geometry -> mesh -> material -> element -> solver -> plate -> contact -> spall
+//! -> patch -> coupling -> workflow -> report.
+
+pub mod contact;
+pub mod coupling;
+pub mod element;
+pub mod geometry;
+pub mod material;
+pub mod mesh;
+pub mod patch;
+pub mod plate;
+pub mod report;
+pub mod scenario;
+pub mod solver;
+pub mod spall;
+pub mod workflow;
