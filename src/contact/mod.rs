@@ -1,1 +1,5 @@
-//! (module under construction)
+//! Contact between the crushing plate and the facets.
+
+mod plate_facet;
+
+pub use plate_facet::{ContactNode, ContactStep, PlateFacetContact, PlateSurface, SurfacePoint};

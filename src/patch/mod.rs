@@ -1,1 +1,12 @@
-//! (module under construction)
+//! The IceCrush process-surface patch: M1 and M2 facet sets on a rigid base, the crushing
+//! plate, their contact and the spall schedule, stepped together.
+
+mod config;
+mod maps;
+mod model;
+mod plate_model;
+
+pub use config::{PatchConfig, PlateConfig};
+pub use maps::PressureGrid;
+pub use model::{Patch, PatchSample, PatchStep};
+pub use plate_model::PlateModel;

@@ -1,1 +1,17 @@
-//! (module under construction)
+//! The explicit solver: element blocks, central-difference integration, the energy account,
+//! the stable time step and instability detection.
+
+mod block;
+mod energy;
+mod error;
+mod integrator;
+mod model;
+mod time_step;
+
+pub use block::{BlockStep, ElementParams, HexBlock, Kinematics};
+pub use energy::EnergyAccount;
+pub use error::SolverError;
+pub use integrator::{integrate_nodes, NodeStep};
+pub(crate) use model::check_energy;
+pub use model::{ExplicitSolver, Model, SolverParams, StepReport};
+pub use time_step::{critical_step, element_damping_ratio};

@@ -1,0 +1,158 @@
+//! Penalty contact of facet nodes against the plate's lower surface.
+//!
+//! The facet nodes move along z only and the plate moves along z only (small-deflection
+//! plate), so a node's plan position never changes relative to the plate: the point of the
+//! plate's lower surface above every facet node is found once (element and bilinear
+//! weights), and the contact search reduces to one gap evaluation per node and step.
+//! This is LS-DYNA's node-to-surface penalty contact with the facet nodes as slaves; the
+//! plate has no corners that could poke into the facets, so the reverse pass of a
+//! surface-to-surface contact finds nothing and is left out.
+
+use crate::mesh::NodeSet;
+
+/// A point of the plate's lower surface: plate nodes and bilinear weights.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurfacePoint {
+    pub nodes: [u32; 4],
+    pub weights: [f64; 4],
+}
+
+/// What the contact needs from a plate.
+pub trait PlateSurface {
+    /// z of the plate's lower surface at `p`, m.
+    fn lower_z(&self, p: &SurfacePoint) -> f64;
+    /// Adds a z force (N) on the plate at `p`.
+    fn add_force(&mut self, p: &SurfacePoint, fz_n: f64);
+}
+
+/// One facet node that can touch the plate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactNode {
+    /// Index into the patch's `NodeSet`.
+    pub node: u32,
+    /// Penalty stiffness, N/m.
+    pub stiffness_n_m: f64,
+    /// Where the node sits under the plate.
+    pub point: SurfacePoint,
+}
+
+/// What one contact pass found.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactStep {
+    /// Total force of the ice on the plate, N (pushing the plate away from the ice: +z).
+    pub force_n: f64,
+    /// Elastic energy in the penalty springs, J.
+    pub energy_j: f64,
+    /// Moment of the force about the patch axis, N m: `[sum F y, sum F x]` (for the centroid).
+    pub moment_nm: [f64; 2],
+}
+
+/// Penalty contact between the alive facet top nodes and the plate.
+#[derive(Debug, Clone, Default)]
+pub struct PlateFacetContact {
+    node: Vec<u32>,
+    stiffness: Vec<f64>,
+    point: Vec<SurfacePoint>,
+    /// Contact force on each entry in the last pass, N (>= 0).
+    force: Vec<f64>,
+}
+
+impl PlateFacetContact {
+    pub fn new(entries: &[ContactNode]) -> Self {
+        PlateFacetContact {
+            node: entries.iter().map(|e| e.node).collect(),
+            stiffness: entries.iter().map(|e| e.stiffness_n_m).collect(),
+            point: entries.iter().map(|e| e.point).collect(),
+            force: vec![0.0; entries.len()],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.node.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.node.is_empty()
+    }
+
+    /// Node index of entry `i`.
+    pub fn node(&self, i: usize) -> usize {
+        self.node[i] as usize
+    }
+
+    /// Penalty stiffness of entry `i`, N/m.
+    pub fn stiffness(&self, i: usize) -> f64 {
+        self.stiffness[i]
+    }
+
+    /// Contact force on entry `i` in the last pass, N.
+    pub fn force(&self, i: usize) -> f64 {
+        self.force[i]
+    }
+
+    /// Adds the penalty forces to the nodes and the plate.
+    pub fn apply<P: PlateSurface>(&mut self, nodes: &mut NodeSet, plate: &mut P) -> ContactStep {
+        let mut out = ContactStep::default();
+        for i in 0..self.node.len() {
+            let n = self.node[i] as usize;
+            let p = &self.point[i];
+            let gap = plate.lower_z(p) - nodes.z[n];
+            if gap >= 0.0 {
+                self.force[i] = 0.0;
+                continue;
+            }
+            let k = self.stiffness[i];
+            let d = -gap;
+            let f = k * d;
+            self.force[i] = f;
+            nodes.fz[n] -= f;
+            plate.add_force(p, f);
+            out.force_n += f;
+            out.energy_j += 0.5 * k * d * d;
+            out.moment_nm[0] += f * nodes.y[n];
+            out.moment_nm[1] += f * nodes.x[n];
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Flat {
+        z: f64,
+        force: f64,
+    }
+
+    impl PlateSurface for Flat {
+        fn lower_z(&self, _: &SurfacePoint) -> f64 {
+            self.z
+        }
+        fn add_force(&mut self, _: &SurfacePoint, f: f64) {
+            self.force += f;
+        }
+    }
+
+    #[test]
+    fn penetrating_nodes_are_pushed_back_equal_and_opposite() {
+        let mut nodes = NodeSet::new(vec![0.0, 1.0], vec![0.0, 0.0], vec![0.1, 0.2]);
+        let entries: Vec<ContactNode> = (0..2)
+            .map(|n| ContactNode {
+                node: n,
+                stiffness_n_m: 1.0e6,
+                point: SurfacePoint::default(),
+            })
+            .collect();
+        let mut c = PlateFacetContact::new(&entries);
+        let mut plate = Flat { z: 0.15, force: 0.0 };
+        nodes.clear_forces();
+        let s = c.apply(&mut nodes, &mut plate);
+        // Only node 1 (z = 0.2) is above the plate's lower surface (0.15): 0.05 m deep.
+        let expected = 1.0e6 * 0.05;
+        assert!((s.force_n - expected).abs() < 1e-6, "force {} vs {expected}", s.force_n);
+        assert!((plate.force - expected).abs() < 1e-6);
+        assert!((nodes.fz[1] + expected).abs() < 1e-6 && nodes.fz[0] == 0.0);
+        assert!((s.energy_j - 0.5 * 1.0e6 * 0.05 * 0.05).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,538 @@
+//! The patch model and its step.
+
+use crate::contact::{ContactNode, PlateFacetContact};
+use crate::geometry::{pyramid_set_mesh, FacetId, FacetSet, SetMesh};
+use crate::material::{CrushableFoam, Material};
+use crate::mesh::{Constraint, NodeSet};
+use crate::solver::{integrate_nodes, EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams};
+use crate::spall::{SpallRecord, SpallSchedule};
+
+use super::{PatchConfig, PlateConfig, PlateModel, PressureGrid};
+
+/// What one patch step did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PatchStep {
+    /// Time after the step, s.
+    pub time_s: f64,
+    pub dt_s: f64,
+    /// Force of the ice on the plate, N (>= 0).
+    pub force_n: f64,
+    /// Contact centroid in the patch plane, m (zero without contact).
+    pub centroid_m: [f64; 2],
+}
+
+/// Quantities sampled for the time series.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PatchSample {
+    pub time_s: f64,
+    pub force_n: f64,
+    /// Plan area where hard ice (M1) touches the plate, m2.
+    pub hard_area_m2: f64,
+    /// Plan area where only crushed ice (M2) touches the plate, m2.
+    pub soft_area_m2: f64,
+    /// Force carried on the hard and on the soft area, N.
+    pub hard_force_n: f64,
+    pub soft_force_n: f64,
+    /// Displacement of the plate centre along z since the start, m (negative: towards the ice).
+    pub plate_centre_m: f64,
+    /// Peak contact pressure on a plan position, Pa.
+    pub max_pressure_pa: f64,
+    pub energy: EnergyAccount,
+    pub balance_error: f64,
+}
+
+/// The IceCrush process-surface patch.
+#[derive(Debug)]
+pub struct Patch {
+    /// Facet nodes: the M1 set's nodes first, then the M2 set's (same positions).
+    pub nodes: NodeSet,
+    /// `blocks[0]` is the M1 set, `blocks[1]` the M2 set; element `e` of both is the same hex.
+    pub blocks: [HexBlock; 2],
+    pub plate: PlateModel,
+    mesh: SetMesh,
+    set_nodes: usize,
+    /// Plan position of each set node, its coordinates and tributary plan area (m2).
+    plan_of: Vec<u32>,
+    plan_area: Vec<f64>,
+    plan_xy: Vec<[f64; 2]>,
+    contact: PlateFacetContact,
+    schedule: SpallSchedule,
+    records: Vec<SpallRecord>,
+    /// Dead facets: `dead[set][layer-1][quadrant]`.
+    dead: [Vec<[bool; 4]>; 2],
+    params: SolverParams,
+    contact_penalty: f64,
+    pub time_s: f64,
+    pub steps: u64,
+    pub energy: EnergyAccount,
+    dt_prev_s: f64,
+    dt_next_s: f64,
+    stable_dt_s: f64,
+    plate_dt_s: f64,
+    contact_dt_s: f64,
+    last_force_n: f64,
+    apex_z: f64,
+    plate_z0: f64,
+    // Scratch for sampling (no allocation per sample).
+    plan_flag: Vec<u8>,
+    plan_force: Vec<f64>,
+}
+
+fn foam_block(
+    name: &str,
+    foam: &CrushableFoam,
+    density: f64,
+    mesh: &SetMesh,
+    offset: u32,
+    nodes: &NodeSet,
+) -> Result<HexBlock, SolverError> {
+    let mut m = foam.clone();
+    m.density_kg_m3 = density;
+    let conn: Vec<[u32; 8]> = mesh
+        .hexes
+        .iter()
+        .map(|h| {
+            let mut c = *h;
+            for n in c.iter_mut() {
+                *n += offset;
+            }
+            c
+        })
+        .collect();
+    HexBlock::new(name, Material::Foam(m), conn, Kinematics::Column, nodes)
+}
+
+impl Patch {
+    /// Builds the patch: meshes the process surface, makes the M1 and M2 sets, fixes the base,
+    /// places the plate touching the apex (plus `initial_gap_m`) and applies the spalls due at
+    /// time 0.
+    pub fn new(config: &PatchConfig) -> Result<Self, SolverError> {
+        let mesh = pyramid_set_mesh(&config.geometry)
+            .map_err(|e| SolverError::Setup(format!("process surface: {e}")))?;
+        let n = mesh.x.len();
+        let mut x = mesh.x.clone();
+        x.extend_from_slice(&mesh.x);
+        let mut y = mesh.y.clone();
+        y.extend_from_slice(&mesh.y);
+        let mut z = mesh.z.clone();
+        z.extend_from_slice(&mesh.z);
+        let mut nodes = NodeSet::new(x, y, z);
+        nodes.set_constraints(0..2 * n, Constraint::AlongZ);
+        let base: Vec<usize> = mesh
+            .base_nodes
+            .iter()
+            .flat_map(|&b| [b as usize, b as usize + n])
+            .collect();
+        nodes.set_constraints(base, Constraint::Fixed);
+        let split = if config.split_mass { 0.5 } else { 1.0 };
+        let b1 = foam_block("M1", &config.m1, split * config.m1.density_kg_m3, &mesh, 0, &nodes)?;
+        let b2 = foam_block("M2", &config.m2, split * config.m2.density_kg_m3, &mesh, n as u32, &nodes)?;
+
+        // Plan positions: node columns share x, y.
+        let mut plan_of = vec![0u32; n];
+        let mut plan_xy: Vec<[f64; 2]> = Vec::new();
+        {
+            let scale = 1e9 / config.geometry.base_m.max(1e-9);
+            let mut map = std::collections::HashMap::new();
+            for i in 0..n {
+                let key = ((mesh.x[i] * scale).round() as i64, (mesh.y[i] * scale).round() as i64);
+                let id = *map.entry(key).or_insert_with(|| {
+                    plan_xy.push([mesh.x[i], mesh.y[i]]);
+                    plan_xy.len() - 1
+                });
+                plan_of[i] = id as u32;
+            }
+        }
+        let mut plan_area = vec![0.0; plan_xy.len()];
+        {
+            // The bottom element row (bottom nodes on the base) covers the plan exactly once.
+            let mut on_base = vec![false; n];
+            for &b in &mesh.base_nodes {
+                on_base[b as usize] = true;
+            }
+            for (e, h) in mesh.hexes.iter().enumerate() {
+                if h[..4].iter().all(|&k| on_base[k as usize]) {
+                    for &k in &h[..4] {
+                        plan_area[plan_of[k as usize] as usize] += 0.25 * mesh.footprint_area[e];
+                    }
+                }
+            }
+        }
+        let apex_z = mesh.z.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let plate_z0 = apex_z + config.initial_gap_m;
+        let plate = PlateModel::new(&config.plate, plate_z0)?;
+        let plate_dt_s = plate.stable_time_step();
+        let layers = config.geometry.layers;
+        let schedule = SpallSchedule::new(config.spalls.clone());
+        let plan_count = plan_xy.len();
+        let mut patch = Patch {
+            nodes,
+            blocks: [b1, b2],
+            plate,
+            set_nodes: n,
+            plan_of,
+            plan_area,
+            plan_xy,
+            contact: PlateFacetContact::default(),
+            schedule,
+            records: Vec::new(),
+            dead: [vec![[false; 4]; layers], vec![[false; 4]; layers]],
+            params: config.solver,
+            contact_penalty: config.contact_penalty,
+            time_s: 0.0,
+            steps: 0,
+            energy: EnergyAccount::default(),
+            dt_prev_s: 0.0,
+            dt_next_s: 0.0,
+            stable_dt_s: f64::INFINITY,
+            plate_dt_s,
+            contact_dt_s: f64::INFINITY,
+            last_force_n: 0.0,
+            apex_z,
+            plate_z0,
+            plan_flag: vec![0; plan_count],
+            plan_force: vec![0.0; plan_count],
+            mesh,
+        };
+        patch.apply_due_spalls(0.0)?;
+        patch.rebuild();
+        // A zero-length force pass gives the first stable step.
+        patch.nodes.clear_forces();
+        let mut stable = f64::INFINITY;
+        for b in patch.blocks.iter_mut() {
+            stable = stable.min(b.compute_forces(&mut patch.nodes, 0.0, &patch.params.element, 0.0, 0)?.stable_dt_s);
+        }
+        patch.stable_dt_s = stable.min(patch.plate_dt_s).min(patch.contact_dt_s);
+        patch.dt_next_s = patch.params.fixed_dt_s.unwrap_or(patch.params.safety * patch.stable_dt_s);
+        patch.energy.kinetic_j = patch.nodes.kinetic_energy() + patch.plate.kinetic_energy();
+        patch.energy.initial_j = patch.energy.kinetic_j;
+        Ok(patch)
+    }
+
+    /// Number of hexahedra (both sets).
+    pub fn hexahedra(&self) -> usize {
+        self.blocks[0].len() + self.blocks[1].len()
+    }
+
+    pub fn shells(&self) -> usize {
+        self.plate.element_count()
+    }
+
+    pub fn node_count(&self) -> usize {
+        self.nodes.len() + self.plate.node_count()
+    }
+
+    /// The step the next call will take, s.
+    pub fn next_dt(&self) -> f64 {
+        self.dt_next_s
+    }
+
+    pub fn stable_dt(&self) -> f64 {
+        self.stable_dt_s
+    }
+
+    /// Height of the apex above the patch origin, m.
+    pub fn apex_z(&self) -> f64 {
+        self.apex_z
+    }
+
+    pub fn spall_records(&self) -> &[SpallRecord] {
+        &self.records
+    }
+
+    pub fn schedule(&self) -> &SpallSchedule {
+        &self.schedule
+    }
+
+    /// Force of the ice on the plate in the last step, N.
+    pub fn force_n(&self) -> f64 {
+        self.last_force_n
+    }
+
+    pub fn set_mesh(&self) -> &SetMesh {
+        &self.mesh
+    }
+
+    /// Is facet `f` dead?
+    pub fn is_dead(&self, f: &FacetId) -> bool {
+        let s = matches!(f.set, FacetSet::M2) as usize;
+        self.dead[s][f.layer - 1][f.quadrant]
+    }
+
+    /// Contact-limited step `sqrt(m / k)` over the contact nodes, s.
+    fn contact_dt(&self) -> f64 {
+        let mut dt = f64::INFINITY;
+        for i in 0..self.contact.len() {
+            let n = self.contact.node(i);
+            let m = self.nodes.mass[n];
+            let k = self.contact.stiffness(i);
+            if m > 0.0 && k > 0.0 {
+                dt = dt.min((m / k).sqrt());
+            }
+        }
+        dt
+    }
+}
+
+
+impl Patch {
+    /// Recomputes what depends on which elements are alive: lumped masses, the exposed top
+    /// nodes that can touch the plate and their penalty stiffness. Kinetic energy lost by
+    /// nodes that lose mass (spalled material) is booked as `removed_j`.
+    fn rebuild(&mut self) {
+        let ke_before = self.nodes.kinetic_energy();
+        self.nodes.mass.fill(0.0);
+        for b in &self.blocks {
+            b.add_lumped_mass(&mut self.nodes.mass);
+        }
+        for i in 0..self.nodes.len() {
+            if self.nodes.mass[i] == 0.0 {
+                self.nodes.vz[i] = 0.0;
+            }
+        }
+        self.energy.removed_j += ke_before - self.nodes.kinetic_energy();
+
+        let total = self.nodes.len();
+        let mut top_area = vec![0.0; total];
+        let mut top_h = vec![f64::INFINITY; total];
+        let mut is_bottom = vec![false; total];
+        for b in &self.blocks {
+            for e in 0..b.len() {
+                if !b.is_alive(e) {
+                    continue;
+                }
+                let conn = &b.conn[e];
+                let a = self.mesh.footprint_area[e];
+                let h = b.initial_volume(e) / a;
+                for &k in &conn[4..8] {
+                    top_area[k as usize] += 0.25 * a;
+                    top_h[k as usize] = top_h[k as usize].min(h);
+                }
+                for &k in &conn[..4] {
+                    is_bottom[k as usize] = true;
+                }
+            }
+        }
+        let modulus = |b: &HexBlock| match &b.material {
+            Material::Foam(m) => m.youngs_modulus_pa.max(m.curve.max_slope()),
+            Material::Elastic(m) => m.youngs_modulus_pa,
+            Material::Rigid { .. } => 0.0,
+        };
+        let e_set = [modulus(&self.blocks[0]), modulus(&self.blocks[1])];
+        let mut entries = Vec::new();
+        for k in 0..total {
+            if top_area[k] > 0.0 && !is_bottom[k] {
+                let set = (k >= self.set_nodes) as usize;
+                entries.push(ContactNode {
+                    node: k as u32,
+                    stiffness_n_m: self.contact_penalty * e_set[set] * top_area[k] / top_h[k],
+                    point: self.plate.surface_point(self.nodes.x[k], self.nodes.y[k]),
+                });
+            }
+        }
+        self.contact = PlateFacetContact::new(&entries);
+        self.contact_dt_s = self.contact_dt();
+    }
+
+    /// Fires the spall events due now (time, or `penetration_m` for depth events): their
+    /// facets die at once, with all their contacts and ties. Returns how many events fired.
+    pub fn apply_due_spalls(&mut self, penetration_m: f64) -> Result<usize, SolverError> {
+        if self.schedule.take_due(self.time_s, penetration_m).is_empty() {
+            return Ok(0);
+        }
+        let due = self.schedule.last_due().to_vec();
+        for &ev in &due {
+            let event = self.schedule.events()[ev].clone();
+            for f in &event.kill {
+                if f.layer == 0 || f.layer > self.dead[0].len() || f.quadrant > 3 {
+                    return Err(SolverError::Setup(format!(
+                        "spall event {ev} names facet {f}, which the process surface does not have"
+                    )));
+                }
+                let s = matches!(f.set, FacetSet::M2) as usize;
+                self.dead[s][f.layer - 1][f.quadrant] = true;
+                let hexes: Vec<usize> = (0..self.mesh.hexes.len())
+                    .filter(|&e| {
+                        self.mesh.hex_layer[e] as usize == f.layer
+                            && self.mesh.hex_quadrant[e] as usize == f.quadrant
+                    })
+                    .collect();
+                self.blocks[s].kill_many(&hexes);
+            }
+            self.records.push(SpallRecord {
+                event: ev,
+                trigger: event.trigger,
+                time_s: self.time_s,
+                penetration_m,
+                force_before_n: self.last_force_n,
+                facets: event.kill.clone(),
+            });
+        }
+        self.rebuild();
+        Ok(due.len())
+    }
+
+    /// One explicit step with the plate driven at `plate_velocity_m_s` along z (negative:
+    /// towards the ice). Spalls are not applied here: call [`Patch::apply_due_spalls`] with
+    /// the penetration after the step.
+    pub fn step(&mut self, plate_velocity_m_s: f64) -> Result<PatchStep, SolverError> {
+        let dt = self.dt_next_s;
+        self.nodes.clear_forces();
+        self.plate.begin_step();
+        let mut stable = f64::INFINITY;
+        for b in self.blocks.iter_mut() {
+            let s = b.compute_forces(&mut self.nodes, self.dt_prev_s, &self.params.element, self.time_s, self.steps)?;
+            self.energy.internal_j += s.internal_j;
+            self.energy.hourglass_j += s.hourglass_j;
+            self.energy.damping_j += s.damping_j;
+            stable = stable.min(s.stable_dt_s);
+        }
+        let c = self.plate.apply_contact(&mut self.contact, &mut self.nodes);
+        let ns = integrate_nodes(&mut self.nodes, dt, self.time_s, self.steps)?;
+        let ps = self.plate.step(dt, plate_velocity_m_s, self.time_s)?;
+        self.energy.kinetic_j = ns.kinetic_j + ps.kinetic_j;
+        self.energy.plate_strain_j = ps.strain_j;
+        self.energy.contact_j = c.energy_j;
+        self.energy.external_work_j += ns.constraint_work_j + ps.constraint_work_j;
+        self.time_s += dt;
+        self.steps += 1;
+        self.dt_prev_s = dt;
+        self.last_force_n = c.force_n;
+        let stable = stable.min(self.plate_dt_s).min(self.contact_dt_s);
+        self.stable_dt_s = stable;
+        crate::solver::check_energy(
+            &self.energy,
+            self.params.instability_threshold,
+            self.time_s,
+            self.steps,
+            dt,
+            stable,
+        )?;
+        self.dt_next_s = self.params.fixed_dt_s.unwrap_or(self.params.safety * stable);
+        let centroid_m = if c.force_n > 0.0 {
+            [c.moment_nm[1] / c.force_n, c.moment_nm[0] / c.force_n]
+        } else {
+            [0.0; 2]
+        };
+        Ok(PatchStep {
+            time_s: self.time_s,
+            dt_s: dt,
+            force_n: c.force_n,
+            centroid_m,
+        })
+    }
+
+    /// Flags every plan position touched by M1 (bit 1) and M2 (bit 2), with its force.
+    fn classify_plan(&mut self) {
+        self.plan_flag.fill(0);
+        self.plan_force.fill(0.0);
+        for i in 0..self.contact.len() {
+            let f = self.contact.force(i);
+            if f <= 0.0 {
+                continue;
+            }
+            let n = self.contact.node(i);
+            let (local, bit) = if n < self.set_nodes { (n, 1) } else { (n - self.set_nodes, 2) };
+            let p = self.plan_of[local] as usize;
+            self.plan_flag[p] |= bit;
+            self.plan_force[p] += f;
+        }
+    }
+
+    /// Contact areas, forces, plate displacement and energies now.
+    pub fn sample(&mut self) -> PatchSample {
+        self.classify_plan();
+        let mut s = PatchSample {
+            time_s: self.time_s,
+            force_n: self.last_force_n,
+            plate_centre_m: self.plate.centre_z() - self.plate_z0,
+            energy: self.energy,
+            balance_error: self.energy.balance_error(),
+            ..Default::default()
+        };
+        for p in 0..self.plan_flag.len() {
+            let flag = self.plan_flag[p];
+            if flag == 0 {
+                continue;
+            }
+            let a = self.plan_area[p];
+            if flag & 1 != 0 {
+                s.hard_area_m2 += a;
+                s.hard_force_n += self.plan_force[p];
+            } else {
+                s.soft_area_m2 += a;
+                s.soft_force_n += self.plan_force[p];
+            }
+            if a > 0.0 {
+                s.max_pressure_pa = s.max_pressure_pa.max(self.plan_force[p] / a);
+            }
+        }
+        s
+    }
+
+    /// A top-view raster (`cells` x `cells` over the base) of the contact pressure now.
+    pub fn pressure_grid(&mut self, cells: usize) -> PressureGrid {
+        self.classify_plan();
+        let cells = cells.max(1);
+        let half = 0.5 * self.mesh_base_m();
+        let d = 2.0 * half / cells as f64;
+        let mut force = vec![0.0; cells * cells];
+        let mut area = vec![0.0; cells * cells];
+        let mut hard = vec![false; cells * cells];
+        for p in 0..self.plan_flag.len() {
+            let [x, y] = self.plan_xy[p];
+            let i = (((x + half) / d) as usize).min(cells - 1);
+            let j = (((y + half) / d) as usize).min(cells - 1);
+            let c = j * cells + i;
+            area[c] += self.plan_area[p];
+            force[c] += self.plan_force[p];
+            hard[c] |= self.plan_flag[p] & 1 != 0;
+        }
+        let pressure_pa = force
+            .iter()
+            .zip(&area)
+            .map(|(&f, &a)| if f > 0.0 && a > 0.0 { f / a } else { f64::NAN })
+            .collect();
+        PressureGrid {
+            time_s: self.time_s,
+            x0_m: -half,
+            y0_m: -half,
+            dx_m: d,
+            dy_m: d,
+            nx: cells,
+            ny: cells,
+            pressure_pa,
+            hard,
+        }
+    }
+
+    fn mesh_base_m(&self) -> f64 {
+        let mut m: f64 = 0.0;
+        for &[x, y] in &self.plan_xy {
+            m = m.max(x.abs()).max(y.abs());
+        }
+        2.0 * m
+    }
+
+    /// Volumetric strain and zz stress of hex `e` of set `set` (0: M1, 1: M2).
+    pub fn element_state(&self, set: usize, e: usize) -> (f64, f64) {
+        (self.blocks[set].volumetric_strain(e), self.blocks[set].stress_zz(e))
+    }
+
+    /// Plan position (x, y) of the centroid of hex `e`, m.
+    pub fn hex_centre_xy(&self, e: usize) -> [f64; 2] {
+        let h = &self.mesh.hexes[e];
+        let mut c = [0.0; 2];
+        for &k in &h[..4] {
+            c[0] += 0.25 * self.mesh.x[k as usize];
+            c[1] += 0.25 * self.mesh.y[k as usize];
+        }
+        c
+    }
+
+    /// Trigger of every spall event and whether it fired.
+    pub fn pending_spalls(&self) -> usize {
+        self.schedule.pending()
+    }
+}
+

@@ -1,0 +1,360 @@
+//! One stage: a patch driven by a [`PlateDriver`] from start to end, sampled as it goes.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use crate::coupling::{EndReason, PlateDriver};
+use crate::patch::{Patch, PatchConfig, PressureGrid};
+use crate::solver::{EnergyAccount, SolverError};
+use crate::spall::SpallRecord;
+
+use super::Progress;
+
+/// Columns every stage series has, in this order (driver columns follow).
+pub const BASE_COLUMNS: &[&str] = &[
+    "time_s",
+    "force_n",
+    "penetration_m",
+    "plate_centre_m",
+    "hard_area_m2",
+    "soft_area_m2",
+    "hard_force_n",
+    "soft_force_n",
+    "max_pressure_pa",
+    "dt_s",
+    "kinetic_j",
+    "internal_j",
+    "hourglass_j",
+    "damping_j",
+    "contact_j",
+    "external_work_j",
+    "removed_j",
+    "balance_error",
+];
+
+/// What a stage runs.
+#[derive(Debug, Clone)]
+pub struct StageSpec {
+    /// Stage name: `all_hard`, `m2_only`, `scheduled` or `run`.
+    pub name: String,
+    pub patch: PatchConfig,
+    /// Time between samples of the series, s.
+    pub sample_interval_s: f64,
+    /// Times of the top-view pressure maps, s.
+    pub map_times_s: Vec<f64>,
+    /// Cells along each side of a pressure map.
+    pub map_cells: usize,
+}
+
+/// Receives each sample row as it is taken (the CSV writer of the report).
+pub trait SampleSink {
+    fn header(&mut self, columns: &[String]);
+    fn row(&mut self, row: &[f64]);
+}
+
+/// A sink that keeps nothing.
+pub struct NoSink;
+impl SampleSink for NoSink {
+    fn header(&mut self, _: &[String]) {}
+    fn row(&mut self, _: &[f64]) {}
+}
+
+/// How a stage ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StageEnd {
+    Finished(EndReason),
+    /// The solver or the driver stopped the run; results up to `time_s` are kept.
+    Failed { message: String, time_s: f64 },
+    /// The user interrupted the run (Ctrl-C).
+    Cancelled { time_s: f64 },
+}
+
+impl StageEnd {
+    pub fn is_complete(&self) -> bool {
+        matches!(self, StageEnd::Finished(r) if r.is_complete())
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            StageEnd::Finished(r) => r.as_str().to_string(),
+            StageEnd::Failed { message, .. } => format!("failed: {message}"),
+            StageEnd::Cancelled { time_s } => format!("interrupted by the user at t = {time_s:.4} s"),
+        }
+    }
+}
+
+/// Everything a stage produced.
+#[derive(Debug, Clone)]
+pub struct StageResult {
+    pub name: String,
+    pub columns: Vec<String>,
+    /// Sample rows, in `columns` order.
+    pub rows: Vec<Vec<f64>>,
+    pub peak_force_n: f64,
+    pub time_of_peak_s: f64,
+    /// Integral of the force over time, N s (every step, not only the samples).
+    pub impulse_ns: f64,
+    /// First and last time with a contact force, s.
+    pub contact_start_s: Option<f64>,
+    pub contact_end_s: Option<f64>,
+    pub max_penetration_m: f64,
+    /// Penetration at the time of peak force, m.
+    pub penetration_at_peak_m: f64,
+    pub final_approach_speed_m_s: f64,
+    pub max_hard_area_m2: f64,
+    pub max_soft_area_m2: f64,
+    /// Time-averaged mean pressures on the hard and soft areas while in contact, Pa.
+    pub mean_hard_pressure_pa: f64,
+    pub mean_soft_pressure_pa: f64,
+    pub energy: EnergyAccount,
+    /// Kinetic energy of the driver's bodies at the start and at the end, J.
+    pub driver_initial_kinetic_j: f64,
+    pub driver_final_kinetic_j: f64,
+    /// Energy balance error of the whole system (patch and bodies), fraction.
+    pub balance_error: f64,
+    pub spalls: Vec<SpallRecord>,
+    pub maps: Vec<PressureGrid>,
+    pub end: StageEnd,
+    pub time_s: f64,
+    pub hexahedra: usize,
+    pub shells: usize,
+    pub nodes: usize,
+    pub steps: u64,
+    /// Smallest and mean step taken, s.
+    pub min_dt_s: f64,
+    pub mean_dt_s: f64,
+    pub wall_time_s: f64,
+}
+
+impl StageResult {
+    /// Contact duration (first to last contact), s.
+    pub fn duration_s(&self) -> f64 {
+        match (self.contact_start_s, self.contact_end_s) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        }
+    }
+
+    /// Index of a column.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// One column of the samples.
+    pub fn series(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.column(name)?;
+        Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+}
+
+fn sample_row(patch: &mut Patch, driver: &dyn PlateDriver, dt: f64, balance: f64, row: &mut Vec<f64>) -> (f64, f64, f64, f64) {
+    let s = patch.sample();
+    let e = s.energy;
+    row.clear();
+    row.extend_from_slice(&[
+        s.time_s,
+        s.force_n,
+        driver.penetration_m(),
+        s.plate_centre_m,
+        s.hard_area_m2,
+        s.soft_area_m2,
+        s.hard_force_n,
+        s.soft_force_n,
+        s.max_pressure_pa,
+        dt,
+        e.kinetic_j,
+        e.internal_j,
+        e.hourglass_j,
+        e.damping_j,
+        e.contact_j,
+        e.external_work_j,
+        e.removed_j,
+        balance,
+    ]);
+    driver.values_into(row);
+    (s.hard_area_m2, s.soft_area_m2, s.hard_force_n, s.soft_force_n)
+}
+
+/// Builds the patch of `spec` (errors here mean nothing ran).
+pub fn build_patch(spec: &StageSpec) -> Result<Patch, SolverError> {
+    Patch::new(&spec.patch)
+}
+
+/// Runs a stage to its end. Failures after the start are recorded in the result (marked
+/// incomplete) with everything computed up to then.
+pub fn run_stage(
+    spec: &StageSpec,
+    mut patch: Patch,
+    driver: &mut dyn PlateDriver,
+    sink: &mut dyn SampleSink,
+    progress: &dyn Progress,
+    cancel: &AtomicBool,
+) -> StageResult {
+    let wall = Instant::now();
+    let mut columns: Vec<String> = BASE_COLUMNS.iter().map(|s| s.to_string()).collect();
+    columns.extend(driver.columns().iter().map(|s| s.to_string()));
+    sink.header(&columns);
+    progress.stage_started(&spec.name, driver.end_time_s());
+
+    let ke0_driver = driver.kinetic_energy_j();
+    let system_balance = |patch: &Patch, driver: &dyn PlateDriver| -> f64 {
+        let e = &patch.energy;
+        let initial = e.initial_j + ke0_driver;
+        let total = e.total_j() - e.external_work_j + driver.kinetic_energy_j();
+        if ke0_driver > 0.0 {
+            (total - initial) / initial.abs().max(1e-30)
+        } else {
+            e.balance_error()
+        }
+    };
+    let mut r = StageResult {
+        name: spec.name.clone(),
+        columns,
+        rows: Vec::new(),
+        peak_force_n: 0.0,
+        time_of_peak_s: 0.0,
+        impulse_ns: 0.0,
+        contact_start_s: None,
+        contact_end_s: None,
+        max_penetration_m: 0.0,
+        penetration_at_peak_m: 0.0,
+        final_approach_speed_m_s: driver.approach_speed(),
+        max_hard_area_m2: 0.0,
+        max_soft_area_m2: 0.0,
+        mean_hard_pressure_pa: 0.0,
+        mean_soft_pressure_pa: 0.0,
+        energy: patch.energy,
+        driver_initial_kinetic_j: ke0_driver,
+        driver_final_kinetic_j: ke0_driver,
+        balance_error: 0.0,
+        spalls: Vec::new(),
+        maps: Vec::new(),
+        end: StageEnd::Finished(EndReason::DurationReached),
+        time_s: 0.0,
+        hexahedra: patch.hexahedra(),
+        shells: patch.shells(),
+        nodes: patch.node_count(),
+        steps: 0,
+        min_dt_s: f64::INFINITY,
+        mean_dt_s: 0.0,
+        wall_time_s: 0.0,
+    };
+    let mut row = Vec::with_capacity(r.columns.len());
+    let mut map_times: Vec<f64> = spec.map_times_s.clone();
+    map_times.sort_by(|a, b| a.total_cmp(b));
+    let mut next_map = 0;
+    let interval = spec.sample_interval_s.max(0.0);
+    let mut next_sample = 0.0;
+    let mut hard_p_sum = 0.0;
+    let mut hard_p_n = 0usize;
+    let mut soft_p_sum = 0.0;
+    let mut soft_p_n = 0usize;
+    let mut record = |patch: &mut Patch, driver: &dyn PlateDriver, dt: f64, r: &mut StageResult, row: &mut Vec<f64>| {
+        let bal = system_balance(patch, driver);
+        let (ha, sa, hf, sf) = sample_row(patch, driver, dt, bal, row);
+        r.max_hard_area_m2 = r.max_hard_area_m2.max(ha);
+        r.max_soft_area_m2 = r.max_soft_area_m2.max(sa);
+        if ha > 0.0 {
+            hard_p_sum += hf / ha;
+            hard_p_n += 1;
+        }
+        if sa > 0.0 {
+            soft_p_sum += sf / sa;
+            soft_p_n += 1;
+        }
+        sink.row(row);
+        r.rows.push(row.clone());
+    };
+    record(&mut patch, driver, patch.next_dt(), &mut r, &mut row);
+    next_sample += interval;
+    let mut last_progress = Instant::now();
+    let mut dt_sum = 0.0;
+    loop {
+        if cancel.load(Ordering::Relaxed) {
+            r.end = StageEnd::Cancelled { time_s: patch.time_s };
+            break;
+        }
+        let step = match patch.step(driver.plate_velocity()) {
+            Ok(s) => s,
+            Err(e) => {
+                r.end = StageEnd::Failed {
+                    message: e.to_string(),
+                    time_s: patch.time_s,
+                };
+                break;
+            }
+        };
+        if let Err(e) = driver.advance(step.dt_s, step.force_n, step.centroid_m) {
+            r.end = StageEnd::Failed {
+                message: e,
+                time_s: patch.time_s,
+            };
+            break;
+        }
+        dt_sum += step.dt_s;
+        r.min_dt_s = r.min_dt_s.min(step.dt_s);
+        let f = step.force_n;
+        r.impulse_ns += f * step.dt_s;
+        let pen = driver.penetration_m();
+        if f > 0.0 {
+            if r.contact_start_s.is_none() {
+                r.contact_start_s = Some(step.time_s - step.dt_s);
+            }
+            r.contact_end_s = Some(step.time_s);
+        }
+        if f > r.peak_force_n {
+            r.peak_force_n = f;
+            r.time_of_peak_s = step.time_s;
+            r.penetration_at_peak_m = pen;
+        }
+        r.max_penetration_m = r.max_penetration_m.max(pen);
+        if let Err(e) = patch.apply_due_spalls(pen) {
+            r.end = StageEnd::Failed {
+                message: e.to_string(),
+                time_s: patch.time_s,
+            };
+            break;
+        }
+        let t = patch.time_s;
+        let end = driver.finished(t, f);
+        if t >= next_sample || end.is_some() {
+            record(&mut patch, driver, step.dt_s, &mut r, &mut row);
+            while next_sample <= t {
+                next_sample += interval.max(1e-12);
+            }
+        }
+        while next_map < map_times.len() && t >= map_times[next_map] {
+            r.maps.push(patch.pressure_grid(spec.map_cells));
+            next_map += 1;
+        }
+        if last_progress.elapsed().as_millis() >= 100 {
+            progress.advance(t);
+            last_progress = Instant::now();
+        }
+        if let Some(reason) = end {
+            r.end = StageEnd::Finished(reason);
+            break;
+        }
+    }
+    if !matches!(r.end, StageEnd::Finished(_)) {
+        // Keep the state reached as the last sample.
+        record(&mut patch, driver, patch.next_dt(), &mut r, &mut row);
+    }
+    r.time_s = patch.time_s;
+    r.steps = patch.steps;
+    r.mean_dt_s = if patch.steps > 0 { dt_sum / patch.steps as f64 } else { 0.0 };
+    if !r.min_dt_s.is_finite() {
+        r.min_dt_s = 0.0;
+    }
+    r.energy = patch.energy;
+    r.driver_final_kinetic_j = driver.kinetic_energy_j();
+    r.balance_error = system_balance(&patch, driver);
+    r.final_approach_speed_m_s = driver.approach_speed();
+    r.mean_hard_pressure_pa = if hard_p_n > 0 { hard_p_sum / hard_p_n as f64 } else { 0.0 };
+    r.mean_soft_pressure_pa = if soft_p_n > 0 { soft_p_sum / soft_p_n as f64 } else { 0.0 };
+    r.spalls = patch.spall_records().to_vec();
+    r.wall_time_s = wall.elapsed().as_secs_f64();
+    progress.advance(patch.time_s);
+    progress.stage_finished(&spec.name);
+    r
+}
