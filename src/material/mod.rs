@@ -1,1 +1,16 @@
-//! (module under construction)
+//! Solid materials of the IceCrush model: the crushable foam (LS-DYNA MAT_063) of the ice
+//! facets and a linear elastic solid, behind the [`SolidMaterial`] trait (full-tensor and
+//! column (z-only) stress updates). Compression is negative; SI units.
+
+mod crushable_foam;
+mod eigen3;
+mod elastic;
+mod error;
+mod solid;
+mod yield_curve;
+
+pub use crushable_foam::CrushableFoam;
+pub use elastic::LinearElastic;
+pub use error::MaterialError;
+pub use solid::{Material, SolidMaterial};
+pub use yield_curve::YieldCurve;
