@@ -14,7 +14,7 @@
 //! Flanagan-Belytschko hourglass control acts on the z velocities with shape vectors built
 //! from the same operator, so they are orthogonal to every linear field.
 
-use super::hex8::{Hex8, HOURGLASS_BASE};
+use super::{Hex8, HOURGLASS_BASE};
 
 /// Constants of a column element that stay fixed while its nodes move along z.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -282,7 +282,7 @@ mod tests {
         let x = element();
         let c = ColumnConstants::new(&x).unwrap();
         let v = c.volume(&x[2]);
-        let v_ref = super::super::hex8::volume(&x);
+        let v_ref = super::super::volume(&x);
         assert!(((v - v_ref) / v_ref).abs() < 1e-12, "column V {v} vs hex8 V {v_ref}");
     }
 

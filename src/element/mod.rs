@@ -3,6 +3,7 @@
 //! control; bulk viscosity. Allocation-free; kernels write into the caller's buffers.
 
 mod hex8;
+mod hex8_column;
 mod hourglass;
 mod viscosity;
 
@@ -13,3 +14,7 @@ pub use hourglass::{
     hourglass_coefficient, hourglass_force_into, hourglass_shape_into, HOURGLASS_BASE, QH_DEFAULT,
 };
 pub use viscosity::{bulk_viscosity, bulk_viscosity_length, Q1_DEFAULT, Q2_DEFAULT};
+pub use hex8_column::{
+    column_characteristic_length, column_force_into, column_hourglass_add, column_kinematics,
+    ColumnConstants, ColumnError, ColumnKinematics,
+};

@@ -18,7 +18,7 @@ pub struct NodeSet {
     pub fz: Vec<f64>,
     /// Lumped mass, kg (assembled from the elements by the model).
     pub mass: Vec<f64>,
-    constraint: Vec<Constraint>,
+    pub(crate) constraint: Vec<Constraint>,
     /// Velocity of `Prescribed` nodes, m/s (ignored for the others).
     pub prescribed_velocity: Vec<[f64; 3]>,
     /// Per-component masks derived from the constraints (1 = free).
@@ -88,10 +88,14 @@ impl NodeSet {
         self.refresh_masks();
     }
 
-    /// Prescribes the velocity (m/s) of node `i` and makes it `Prescribed`.
+    /// Prescribes the velocity (m/s) of node `i` from the next step on and makes it
+    /// `Prescribed`. The integrator imposes it, so the work of a velocity jump is booked.
     pub fn prescribe(&mut self, i: usize, v: [f64; 3]) {
         self.prescribed_velocity[i] = v;
-        self.set_constraint(i, Constraint::Prescribed);
+        self.constraint[i] = Constraint::Prescribed;
+        for k in 0..3 {
+            self.mask[k][i] = 0.0;
+        }
     }
 
     fn apply_constraint_to_velocity(&mut self, i: usize) {

@@ -1,9 +1,8 @@
 //! A block of hexahedra sharing one material: element state and the per-step force loop.
 
-use crate::element::hex8::{self, Hex8};
-use crate::element::hex8_column::{
-    column_characteristic_length, column_force_into, column_hourglass_add, column_kinematics,
-    ColumnConstants,
+use crate::element::{
+    self as hex8, column_characteristic_length, column_force_into, column_hourglass_add,
+    column_kinematics, ColumnConstants, Hex8,
 };
 use crate::material::{Material, SolidMaterial};
 use crate::mesh::NodeSet;

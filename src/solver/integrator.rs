@@ -38,7 +38,7 @@ pub fn integrate_nodes(
         let mask = &nodes.mask[k];
         let mass = &nodes.mass;
         let presc = &nodes.prescribed_velocity;
-        let cons = nodes.constraints();
+        let cons = &nodes.constraint;
         let mut ke = 0.0;
         let mut work = 0.0;
         for i in 0..n {

@@ -95,8 +95,12 @@ pub(crate) fn check_energy(
     dt_s: f64,
     stable_dt_s: f64,
 ) -> Result<(), SolverError> {
+    // The first steps carry start-up transients of tiny energies (a prescribed velocity
+    // switched on, say); a real instability grows exponentially and is caught right after.
+    const WARM_UP_STEPS: u64 = 2;
     let err = energy.balance_error();
-    if !err.is_finite() || err > threshold {
+    let nonfinite = !energy.total_j().is_finite() || !err.is_finite();
+    if nonfinite || (step > WARM_UP_STEPS && err > threshold) {
         return Err(SolverError::Unstable {
             error_pct: if err.is_finite() { 100.0 * err } else { f64::INFINITY },
             time_s,

@@ -1,0 +1,354 @@
+//! The explicit solver core against analytic results: patch test, foam columns that follow
+//! the M1 and M2 yield curves, an elastic bar's wave speed, energy conservation of an undamped
+//! vibration, and detection of a time step above the stable one.
+
+use icecrush::material::{CrushableFoam, LinearElastic, Material, YieldCurve};
+use icecrush::mesh::{box_mesh, Constraint};
+use icecrush::solver::{ElementParams, ExplicitSolver, HexBlock, Kinematics, Model, SolverError, SolverParams};
+
+fn paper_foam(curve: &[[f64; 2]], damping: f64) -> CrushableFoam {
+    CrushableFoam {
+        density_kg_m3: 900.0,
+        youngs_modulus_pa: 9.0e9,
+        curve: YieldCurve::new(curve).unwrap(),
+        tension_cutoff_pa: 0.0,
+        damping_ratio: damping,
+    }
+}
+
+const M1: [[f64; 2]; 4] = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]];
+const M2: [[f64; 2]; 4] = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]];
+
+fn curve_at(curve: &[[f64; 2]], e: f64) -> f64 {
+    YieldCurve::new(curve).unwrap().eval(e)
+}
+
+/// A column of `n` foam elements, bottom fixed, top driven down at `rate` then back up.
+struct Column {
+    model: Model,
+    solver: ExplicitSolver,
+    top: Vec<usize>,
+    height: f64,
+}
+
+fn column(material: Material, n: usize, kin: Kinematics) -> Column {
+    let height = 0.04;
+    let (mut nodes, hexes) = box_mesh([1, 1, n], [0.03, 0.03, height], [0.0, 0.0, 0.0]);
+    let nn = nodes.len();
+    let bottom: Vec<usize> = (0..nn).filter(|&i| nodes.z[i] < 1e-12).collect();
+    let top: Vec<usize> = (0..nn).filter(|&i| (nodes.z[i] - height).abs() < 1e-12).collect();
+    let free = match kin {
+        Kinematics::Column => Constraint::AlongZ,
+        Kinematics::General => Constraint::Free,
+    };
+    nodes.set_constraints(0..nn, free);
+    nodes.set_constraints(bottom.iter().copied(), Constraint::Fixed);
+    let block = HexBlock::new("foam", material, hexes, kin, &nodes).unwrap();
+    let mut model = Model::new(nodes, vec![block]);
+    let solver = ExplicitSolver::new(SolverParams::default(), &mut model).unwrap();
+    Column { model, solver, top, height }
+}
+
+impl Column {
+    fn drive(&mut self, vz: f64) {
+        for &i in &self.top {
+            self.model.nodes.prescribe(i, [0.0, 0.0, vz]);
+        }
+    }
+
+    /// Compression strain of the column (positive when shortened).
+    fn strain(&self) -> f64 {
+        (self.height - self.model.nodes.z[self.top[0]]) / self.height
+    }
+
+    /// Mean zz stress of the elements, Pa.
+    fn stress(&self) -> f64 {
+        let b = &self.model.blocks[0];
+        (0..b.len()).map(|e| b.stress_zz(e)).sum::<f64>() / b.len() as f64
+    }
+
+    /// Drives the top towards `target` strain at `rate` (m/s), ramping the velocity up over
+    /// 0.5 ms so no stress wave of size rho c v rings through the column.
+    fn run_to_strain(&mut self, target: f64, rate: f64) {
+        let dir = if target > self.strain() { -1.0 } else { 1.0 };
+        let t0 = self.solver.time_s;
+        while (target - self.strain()) * -dir > 0.0 {
+            let ramp = ((self.solver.time_s - t0) / 5.0e-4).min(1.0);
+            self.drive(dir * rate * ramp.max(0.02));
+            self.solver.step(&mut self.model).unwrap();
+        }
+    }
+}
+
+/// Slow compression of a foam column (and of a single element) follows the yield curve, with
+/// elastic unloading of slope E, no tension and the compaction kept.
+fn check_foam_column(curve: &[[f64; 2]], n: usize, kin: Kinematics) {
+    let foam = paper_foam(curve, 0.1);
+    let e_mod = foam.youngs_modulus_pa;
+    let mut c = column(Material::Foam(foam), n, kin);
+    // 0.2 m/s on 0.04 m: strain rate 5/s, slow against the element transit time (~6 us).
+    for &target in &[0.01, 0.015, 0.1, 0.3, 0.45] {
+        c.run_to_strain(target, 0.2);
+        let eps = c.strain();
+        let expected = -curve_at(curve, eps);
+        let s = c.stress();
+        assert!(
+            ((s - expected) / expected).abs() < 0.02,
+            "{kin:?} x{n}: at strain {eps:.4} stress {:.3} MPa vs curve {:.3} MPa",
+            s / 1e6,
+            expected / 1e6
+        );
+    }
+    // Unload: slope E.
+    let eps_max = c.strain();
+    let s_max = c.stress();
+    let d_eps = s_max.abs() / e_mod;
+    c.run_to_strain(eps_max - 0.2 * d_eps, 0.02);
+    let (e1, s1) = (c.strain(), c.stress());
+    c.run_to_strain(eps_max - 0.7 * d_eps, 0.02);
+    let slope = (c.stress() - s1) / (e1 - c.strain());
+    assert!(
+        (slope / e_mod - 1.0).abs() < 0.05,
+        "{kin:?} x{n}: unloading slope {:.3} GPa vs E {:.3} GPa",
+        slope / 1e9,
+        e_mod / 1e9
+    );
+    // Keep pulling: the foam never carries tension beyond the cutoff (0) ...
+    let residual = eps_max - s_max.abs() / e_mod;
+    c.run_to_strain(residual - 0.02, 0.02);
+    for e in 0..c.model.blocks[0].len() {
+        let s = c.model.blocks[0].stress_zz(e);
+        assert!(s <= 1e-6 * s_max.abs(), "{kin:?} x{n}: tension {s:.3e} Pa beyond the cutoff 0");
+    }
+    // ... and the compaction stays: the volumetric strain is still the compacted one.
+    let b = &c.model.blocks[0];
+    let vs = (0..b.len()).map(|e| b.volumetric_strain(e)).sum::<f64>() / b.len() as f64;
+    assert!(
+        (vs - eps_max).abs() < 0.01 + s_max.abs() / e_mod,
+        "{kin:?} x{n}: volumetric strain {vs:.4} after unloading vs compacted {eps_max:.4}"
+    );
+}
+
+#[test]
+fn single_foam_element_follows_m1_and_m2_curves() {
+    check_foam_column(&M1, 1, Kinematics::General);
+    check_foam_column(&M2, 1, Kinematics::General);
+    check_foam_column(&M1, 1, Kinematics::Column);
+}
+
+#[test]
+fn foam_column_follows_m1_and_m2_curves() {
+    check_foam_column(&M1, 6, Kinematics::Column);
+    check_foam_column(&M2, 6, Kinematics::Column);
+}
+
+/// A linear velocity field on a distorted mesh: every element sees the exact uniform strain
+/// rate and the hourglass control does no work.
+#[test]
+fn patch_test_on_distorted_mesh() {
+    let (mut nodes, hexes) = box_mesh([3, 3, 3], [0.3, 0.3, 0.3], [0.0, 0.0, 0.0]);
+    // Distort the interior nodes.
+    for i in 0..nodes.len() {
+        let (x, y, z) = (nodes.x[i], nodes.y[i], nodes.z[i]);
+        let interior = [x, y, z].iter().all(|c| *c > 1e-9 && *c < 0.3 - 1e-9);
+        if interior {
+            nodes.x[i] += 0.02 * (7.0 * y + 3.0 * z).sin();
+            nodes.y[i] += 0.02 * (5.0 * z + 2.0 * x).cos();
+            nodes.z[i] += 0.015 * (4.0 * x - 6.0 * y).sin();
+        }
+    }
+    let l = [[0.3, -0.2, 0.1], [0.05, -0.4, 0.25], [-0.15, 0.35, 0.2]];
+    for i in 0..nodes.len() {
+        let p = [nodes.x[i], nodes.y[i], nodes.z[i]];
+        let mut v = [0.0; 3];
+        for r in 0..3 {
+            v[r] = (0..3).map(|c| l[r][c] * p[c]).sum();
+        }
+        nodes.prescribe(i, v);
+    }
+    let mat = Material::Elastic(LinearElastic {
+        density_kg_m3: 7800.0,
+        youngs_modulus_pa: 2.0e11,
+        poisson_ratio: 0.3,
+    });
+    let block = HexBlock::new("steel", mat, hexes, Kinematics::General, &nodes).unwrap();
+    let mut model = Model::new(nodes, vec![block]);
+    let params = SolverParams {
+        element: ElementParams { hourglass_qh: 0.1, bulk_q1: 0.0, bulk_q2: 0.0 },
+        ..Default::default()
+    };
+    let mut solver = ExplicitSolver::new(params, &mut model).unwrap();
+    for _ in 0..3 {
+        solver.step(&mut model).unwrap();
+    }
+    // Stress after uniform rate: every element equal.
+    let b = &model.blocks[0];
+    let s0 = b.stress(0);
+    for e in 1..b.len() {
+        let s = b.stress(e);
+        for k in 0..6 {
+            assert!(
+                (s[k] - s0[k]).abs() <= 1e-6 * s0.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+                "element {e} stress[{k}] {} vs element 0 {}",
+                s[k],
+                s0[k]
+            );
+        }
+    }
+    assert!(
+        solver.energy.hourglass_j.abs() < 1e-12 * solver.energy.internal_j.abs().max(1.0),
+        "hourglass work {} J under a linear field (internal {} J)",
+        solver.energy.hourglass_j,
+        solver.energy.internal_j
+    );
+}
+
+fn elastic_bar(n: usize, length: f64) -> (Model, f64) {
+    let e = 2.0e11;
+    let rho = 7800.0;
+    let (mut nodes, hexes) = box_mesh([1, 1, n], [0.01, 0.01, length], [0.0, 0.0, 0.0]);
+    let nn = nodes.len();
+    nodes.set_constraints(0..nn, Constraint::AlongZ);
+    let mat = Material::Elastic(LinearElastic {
+        density_kg_m3: rho,
+        youngs_modulus_pa: e,
+        poisson_ratio: 0.0,
+    });
+    let block = HexBlock::new("bar", mat, hexes, Kinematics::Column, &nodes).unwrap();
+    (Model::new(nodes, vec![block]), (e / rho).sqrt())
+}
+
+/// A velocity step at one end of an elastic bar reaches the other end at L / c.
+#[test]
+fn elastic_bar_wave_arrives_at_l_over_c() {
+    let length = 1.0;
+    let (mut model, c) = elastic_bar(200, length);
+    let nn = model.nodes.len();
+    let far: Vec<usize> = (0..nn).filter(|&i| (model.nodes.z[i] - length).abs() < 1e-12).collect();
+    let near: Vec<usize> = (0..nn).filter(|&i| model.nodes.z[i].abs() < 1e-12).collect();
+    for &i in &near {
+        model.nodes.prescribe(i, [0.0, 0.0, 1.0]);
+    }
+    let mut solver = ExplicitSolver::new(SolverParams::default(), &mut model).unwrap();
+    // The free far end jumps to twice the particle velocity; arrival = first time it reaches
+    // half of that (the middle of the front).
+    let mut arrival = None;
+    while solver.time_s < 2.0 * length / c {
+        solver.step(&mut model).unwrap();
+        if model.nodes.vz[far[0]] >= 1.0 {
+            arrival = Some(solver.time_s);
+            break;
+        }
+    }
+    let t = arrival.expect("the wave never reached the far end");
+    let expected = length / c;
+    assert!(
+        ((t - expected) / expected).abs() < 0.05,
+        "wave front at {:.3} us vs L/c {:.3} us",
+        t * 1e6,
+        expected * 1e6
+    );
+}
+
+fn vibrating_block(poisson: f64) -> (Model, ExplicitSolver) {
+    let (mut nodes, hexes) = box_mesh([2, 2, 8], [0.1, 0.1, 0.4], [0.0, 0.0, 0.0]);
+    let nn = nodes.len();
+    for i in 0..nn {
+        if nodes.z[i] < 1e-12 {
+            nodes.set_constraint(i, Constraint::Fixed);
+        } else {
+            // First axial mode shape of a bar fixed at its base.
+            let s = (std::f64::consts::FRAC_PI_2 * nodes.z[i] / 0.4).sin();
+            nodes.vz[i] = 0.2 * s;
+        }
+    }
+    let mat = Material::Elastic(LinearElastic {
+        density_kg_m3: 2700.0,
+        youngs_modulus_pa: 7.0e10,
+        poisson_ratio: poisson,
+    });
+    let block = HexBlock::new("al", mat, hexes, Kinematics::General, &nodes).unwrap();
+    let mut model = Model::new(nodes, vec![block]);
+    let params = SolverParams {
+        element: ElementParams { hourglass_qh: 0.1, bulk_q1: 0.0, bulk_q2: 0.0 },
+        ..Default::default()
+    };
+    let solver = ExplicitSolver::new(params, &mut model).unwrap();
+    (model, solver)
+}
+
+/// An undamped elastic block vibrating freely keeps its energy: without Poisson coupling no
+/// hourglass mode is excited and kinetic + strain energy stay constant; with Poisson 0.3 the
+/// lateral motion near the fixed base feeds the viscous hourglass control, and the energy
+/// account (kinetic + strain + hourglass work) still balances.
+#[test]
+fn undamped_vibration_conserves_energy() {
+    // Axial period 4 L / c = 4 * 0.4 / 5092 = 0.31 ms: 6 ms is about 19 periods.
+    for &poisson in &[0.0, 0.3] {
+        let (mut model, mut solver) = vibrating_block(poisson);
+        let e0 = solver.energy.initial_j;
+        let mut worst: f64 = 0.0;
+        let mut worst_balance: f64 = 0.0;
+        while solver.time_s < 6.0e-3 {
+            solver.step(&mut model).unwrap();
+            let e = &solver.energy;
+            worst = worst.max(((e.kinetic_j + e.internal_j - e0) / e0).abs());
+            worst_balance = worst_balance.max(e.balance_error().abs());
+        }
+        assert!(
+            worst_balance < 0.005,
+            "nu {poisson}: energy balance error up to {:.3} %",
+            100.0 * worst_balance
+        );
+        if poisson == 0.0 {
+            assert!(
+                worst < 0.005,
+                "nu 0: kinetic + strain energy drifted by {:.3} % (hourglass {:.3e} J of {e0:.3e} J)",
+                100.0 * worst,
+                solver.energy.hourglass_j
+            );
+        }
+    }
+}
+
+/// A time step forced above the stable one is reported as instability, with when it happened.
+#[test]
+fn time_step_above_stable_is_detected() {
+    let (mut model, c) = elastic_bar(40, 1.0);
+    let dx = 1.0 / 40.0;
+    for i in 0..model.nodes.len() {
+        model.nodes.vz[i] = 0.01 * (model.nodes.z[i] * 40.0).sin();
+    }
+    let fixed: Vec<usize> = (0..model.nodes.len()).filter(|&i| model.nodes.z[i] < 1e-12).collect();
+    model.nodes.set_constraints(fixed, Constraint::Fixed);
+    let params = SolverParams {
+        fixed_dt_s: Some(1.5 * dx / c),
+        ..Default::default()
+    };
+    let mut solver = ExplicitSolver::new(params, &mut model).unwrap();
+    let mut err = None;
+    for _ in 0..5000 {
+        if let Err(e) = solver.step(&mut model) {
+            err = Some(e);
+            break;
+        }
+    }
+    match err {
+        Some(SolverError::Unstable { time_s, dt_s, stable_dt_s, .. }) => {
+            assert!(dt_s > stable_dt_s, "reported dt {dt_s} not above the stable {stable_dt_s}");
+            assert!(time_s > 0.0);
+        }
+        Some(SolverError::NonFinite { time_s, .. }) => assert!(time_s > 0.0),
+        other => panic!("a step 1.5x the stable one was not reported as instability: {other:?}"),
+    }
+    // And the same model at the stable step runs on.
+    let (mut model, _) = elastic_bar(40, 1.0);
+    for i in 0..model.nodes.len() {
+        model.nodes.vz[i] = 0.01 * (model.nodes.z[i] * 40.0).sin();
+    }
+    let mut solver = ExplicitSolver::new(SolverParams::default(), &mut model).unwrap();
+    for _ in 0..5000 {
+        solver.step(&mut model).expect("stable step must run");
+    }
+}
+
