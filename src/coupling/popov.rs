@@ -1,0 +1,166 @@
+//! The energy method behind the IACS Polar Class rules (Popov) and the pressure-area fit.
+//!
+//! With a nominal contact area `A = k d^2` at indentation `d` and a mean pressure
+//! `p = p0 A^ex`, the contact force is `F = p A = p0 k^(1+ex) d^(2+2ex)`. Crushing absorbs
+//! the effective kinetic energy `KE = M_e v^2 / 2`:
+//! `KE = integral_0^d_max F dd = p0 k^(1+ex) d_max^(3+2ex) / (3 + 2 ex)`, hence
+//! `d_max = ((3 + 2 ex) KE / (p0 k^(1+ex)))^(1/(3+2ex))` and
+//! `F_max = p0 k^(1+ex) d_max^(2+2ex)`.
+
+use super::CouplingError;
+
+/// Result of [`popov_estimate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PopovEstimate {
+    /// Maximum indentation `d_max` (m).
+    pub max_penetration_m: f64,
+    /// Peak force `F_max` at `d_max` (N).
+    pub peak_force_n: f64,
+    /// Effective kinetic energy `M_e v^2 / 2` absorbed by crushing (J).
+    pub initial_kinetic_j: f64,
+    /// Nominal contact area `k d_max^2` at the peak (m^2).
+    pub peak_area_m2: f64,
+}
+
+fn positive(name: &str, v: f64) -> Result<f64, CouplingError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(CouplingError::InvalidParameter(format!(
+            "{name} = {v} must be finite and > 0"
+        )))
+    }
+}
+
+/// Popov estimate of the maximum indentation and peak force.
+///
+/// `effective_mass_kg` > 0 (see [`fn@super::effective_mass`]), `approach_speed_m_s` >= 0,
+/// `p0_pa` > 0 the pressure at 1 m^2, `ex` > -1 the pressure-area exponent (typically
+/// -0.1 .. -0.5), `k_area` > 0 the area coefficient of `A = k d^2`
+/// (see [`pyramid_area_coefficient`]).
+pub fn popov_estimate(
+    effective_mass_kg: f64,
+    approach_speed_m_s: f64,
+    p0_pa: f64,
+    ex: f64,
+    k_area: f64,
+) -> Result<PopovEstimate, CouplingError> {
+    positive("effective_mass_kg", effective_mass_kg)?;
+    positive("p0_pa", p0_pa)?;
+    positive("k_area", k_area)?;
+    if !(approach_speed_m_s.is_finite() && approach_speed_m_s >= 0.0) {
+        return Err(CouplingError::InvalidParameter(format!(
+            "approach_speed_m_s = {approach_speed_m_s} must be finite and >= 0 (bodies closing)"
+        )));
+    }
+    if !(ex.is_finite() && ex > -1.0) {
+        return Err(CouplingError::InvalidParameter(format!(
+            "pressure-area exponent ex = {ex} must be > -1 (force must grow with area); \
+             typical values are -0.1 .. -0.5"
+        )));
+    }
+    let ke = 0.5 * effective_mass_kg * approach_speed_m_s * approach_speed_m_s;
+    let c = p0_pa * k_area.powf(1.0 + ex);
+    let m = 3.0 + 2.0 * ex;
+    let d = (m * ke / c).powf(1.0 / m);
+    Ok(PopovEstimate {
+        max_penetration_m: d,
+        peak_force_n: c * d.powf(2.0 + 2.0 * ex),
+        initial_kinetic_j: ke,
+        peak_area_m2: k_area * d * d,
+    })
+}
+
+/// Area coefficient `k = 4 / tan(theta)^2` of `A = k d^2` for a square pyramid whose faces
+/// rise at `face_slope_rad` (radians, 0 < theta < pi/2) from its base.
+pub fn pyramid_area_coefficient(face_slope_rad: f64) -> Result<f64, CouplingError> {
+    if !(face_slope_rad.is_finite()
+        && face_slope_rad > 0.0
+        && face_slope_rad < std::f64::consts::FRAC_PI_2)
+    {
+        return Err(CouplingError::InvalidParameter(format!(
+            "face slope {face_slope_rad} rad must lie strictly between 0 and pi/2"
+        )));
+    }
+    let t = face_slope_rad.tan();
+    Ok(4.0 / (t * t))
+}
+
+/// Result of [`fit_pressure_area`]: `p = p0 A^ex`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PressureAreaFit {
+    /// Pressure at 1 m^2 (Pa).
+    pub p0_pa: f64,
+    /// Pressure-area exponent.
+    pub ex: f64,
+    /// Coefficient of determination of the fit in log space (1 = perfect).
+    pub r2: f64,
+    /// Number of samples used.
+    pub samples: usize,
+}
+
+/// Relative area below which samples are skipped (fraction of the largest area).
+const TINY_AREA_FRACTION: f64 = 1e-6;
+
+/// Least-squares fit of `ln p = ln p0 + ex ln A` with `p = F / A` over the samples.
+///
+/// Samples with a non-finite or non-positive area or force are skipped, and so are tiny
+/// areas (below `1e-6` of the largest area: first-contact noise). `None` when fewer than
+/// two usable samples remain, their areas are all equal, or the slices differ in length.
+pub fn fit_pressure_area(areas_m2: &[f64], forces_n: &[f64]) -> Option<PressureAreaFit> {
+    if areas_m2.len() != forces_n.len() {
+        return None;
+    }
+    let usable = |a: f64, f: f64| a.is_finite() && a > 0.0 && f.is_finite() && f > 0.0;
+    let a_max = areas_m2
+        .iter()
+        .zip(forces_n)
+        .filter(|(a, f)| usable(**a, **f))
+        .map(|(a, _)| *a)
+        .fold(0.0_f64, f64::max);
+    if a_max <= 0.0 {
+        return None;
+    }
+    let a_min = a_max * TINY_AREA_FRACTION;
+    let samples = || {
+        areas_m2
+            .iter()
+            .zip(forces_n)
+            .filter(move |(a, f)| usable(**a, **f) && **a >= a_min)
+            .map(|(a, f)| (a.ln(), (f / a).ln()))
+    };
+    let (mut cnt, mut sx, mut sy) = (0usize, 0.0, 0.0);
+    for (x, y) in samples() {
+        cnt += 1;
+        sx += x;
+        sy += y;
+    }
+    if cnt < 2 {
+        return None;
+    }
+    let (mx, my) = (sx / cnt as f64, sy / cnt as f64);
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for (x, y) in samples() {
+        sxx += (x - mx) * (x - mx);
+        sxy += (x - mx) * (y - my);
+        syy += (y - my) * (y - my);
+    }
+    if sxx <= 1e-300 {
+        return None;
+    }
+    let ex = sxy / sxx;
+    let ln_p0 = my - ex * mx;
+    let ss_res: f64 = samples()
+        .map(|(x, y)| {
+            let r = y - (ln_p0 + ex * x);
+            r * r
+        })
+        .sum();
+    let r2 = if syy > 0.0 { 1.0 - ss_res / syy } else { 1.0 };
+    Some(PressureAreaFit {
+        p0_pa: ln_p0.exp(),
+        ex,
+        r2,
+        samples: cnt,
+    })
+}
