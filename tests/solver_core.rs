@@ -107,6 +107,7 @@ fn check_foam_column(curve: &[[f64; 2]], n: usize, kin: Kinematics) {
     let (e1, s1) = (c.strain(), c.stress());
     c.run_to_strain(eps_max - 0.7 * d_eps, 0.02);
     let slope = (c.stress() - s1) / (e1 - c.strain());
+    eprintln!("eps_max {eps_max} s_max {s_max} e1 {e1} s1 {s1} e2 {} s2 {}", c.strain(), c.stress());
     assert!(
         (slope / e_mod - 1.0).abs() < 0.05,
         "{kin:?} x{n}: unloading slope {:.3} GPa vs E {:.3} GPa",
