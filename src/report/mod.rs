@@ -1,1 +1,37 @@
-//! (module under construction)
+//! Reports: `report.json`, `report.md`, streamed time-series CSVs and PNG plots.
+//!
+//! - [`types`]: the report structures (`report.json` contract of `interface.md`).
+//! - [`csv`]: [`Series`] (in-memory samples) and [`SeriesWriter`] (streamed CSV).
+//! - [`exporter`]: the [`Exporter`] trait, [`ExportContext`], [`export_all`].
+//! - [`json`], [`markdown`], [`plot`]: the exporters.
+//! - [`pressure_map`]: top-view contact-pressure maps.
+//! - [`popov`]: the Popov energy method and the pressure-area fit.
+//! - [`atomic`]: crash-safe file writes.
+
+pub mod atomic;
+pub mod csv;
+pub mod error;
+pub mod exporter;
+pub mod font;
+pub mod json;
+pub mod markdown;
+pub mod plot;
+pub mod popov;
+pub mod pressure_map;
+pub mod types;
+
+pub use atomic::write_atomic;
+pub use csv::{
+    read_series_csv, series_to_csv, validate_columns, write_series_csv, Series, SeriesSummary,
+    SeriesWriter, REQUIRED_COLUMNS,
+};
+pub use error::ReportError;
+pub use exporter::{default_exporters, export_all, ExportContext, Exporter};
+pub use json::{read_report, report_to_json, JsonExporter, REPORT_JSON};
+pub use markdown::{render_markdown, MarkdownExporter, REPORT_MD};
+pub use plot::{
+    planned_plots, PlannedPlot, PlotExporter, PlotKind, FIGURE_SIZE, PANEL_FIGURE_SIZE,
+};
+pub use popov::{fit_pressure_area, pyramid_k_area, PressureAreaFit};
+pub use pressure_map::{fill_pressure_map_names, map_file_names, PressureMap};
+pub use types::{EnergyReport, ModelReport, PopovReport, Report, SpallRecord, StageReport};
