@@ -110,8 +110,10 @@ pub struct RigidBodyPair {
     /// Initial relative rotation `R_ice^-1 R_ship`.
     rel_rot0: DQuat,
     dt_s: f64,
-    /// Steps taken (the time is `steps * dt_s`, free of summation drift).
+    /// Steps taken (the time is `steps * dt_s`, free of summation drift, while the step
+    /// stays constant; `time_offset_s` holds the time reached before the last change).
     steps: u64,
+    time_offset_s: f64,
 }
 
 impl std::fmt::Debug for RigidBodyPair {
@@ -210,6 +212,7 @@ impl RigidBodyPair {
             rel_rot0: inv_ice * q_ship,
             dt_s,
             steps: 0,
+            time_offset_s: 0.0,
         })
     }
 
@@ -321,7 +324,22 @@ impl RigidBodyPair {
 
     /// Simulated time since the start (s).
     pub fn time_s(&self) -> f64 {
-        self.steps as f64 * self.dt_s
+        self.time_offset_s + self.steps as f64 * self.dt_s
+    }
+
+    /// Changes the rigid-body step (s) for the following steps, so the bodies can follow
+    /// an explicit FEM step that shrinks as the ice crushes.
+    pub fn set_dt(&mut self, dt_s: f64) -> Result<(), CouplingError> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(CouplingError::InvalidTimeStep(dt_s));
+        }
+        if dt_s != self.dt_s {
+            self.time_offset_s = self.time_s();
+            self.steps = 0;
+            self.dt_s = dt_s;
+            self.world.integration_parameters.dt = dt_s;
+        }
+        Ok(())
     }
 
     /// The rigid-body step (s).
