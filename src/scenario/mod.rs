@@ -1,4 +1,26 @@
-//! Scenario TOML schema and validation (under construction).
-/// Validated scenario (placeholder until the scenario module lands).
-#[derive(Debug, Clone)]
-pub struct Scenario;
+//! Scenario TOML: schema ([`schema`], raw serde structs), validation into the clean
+//! [`Scenario`] type, and one-line errors that name the key path and line.
+//! Every key is described in `docs/scenario.md`.
+
+mod check;
+mod error;
+mod load;
+mod locate;
+pub mod schema;
+mod spalls;
+mod spec;
+mod validate;
+
+pub use error::{ErrorKind, ScenarioError};
+pub use load::{load, parse};
+pub use spalls::{FacetRef, FacetSet, PlanSpec, PlanTrigger, SpallEvent, SpallTrigger};
+pub use spec::{
+    ElasticPlateSpec, FacetMass, FacetShape, IceBodySpec, IceMaterialSpec, IceShape, ImpactSpec,
+    IndentationSpec, OutputSpec, PlateSpec, ProcessSurfaceSpec, RigidPlateSpec, RunKind, Scenario,
+    ShipSpec, SolverSpec, SurfaceShape, BULK_ICE_DENSITY_KG_M3, PAPER_IMAGE_TIMES_S,
+    SEA_WATER_DENSITY_KG_M3, SHIP_BLOCK_COEFFICIENT,
+};
+pub use validate::{
+    box_inertia, default_ship_dimensions, ellipsoid_inertia, ice_sphere_diameter, surface_distance,
+    MAX_ELEMENTS_PER_LAYER, MAX_FIXED_STEPS, MAX_HEXAHEDRA, MAX_LAYERS, MAX_SAMPLES, MAX_SHELLS,
+};

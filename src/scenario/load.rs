@@ -1,0 +1,198 @@
+//! Reading a scenario: TOML text -> span index -> raw structs -> validated [`Scenario`].
+
+use std::path::Path;
+
+use toml::de::DeTable;
+
+use super::check::Ctx;
+use super::error::{one_line, ErrorKind, ScenarioError};
+use super::locate::{line_of, SpanIndex};
+use super::schema::RawScenario;
+use super::spec::Scenario;
+use super::validate::validate;
+
+/// Read and validate a scenario file. Errors name the file, line and key.
+pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+    let source_name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+        source_name: source_name.clone(),
+        line: None,
+        key: String::new(),
+        value: None,
+        kind: ErrorKind::Io,
+        message: format!("cannot read the scenario file: {e}"),
+    })?;
+    let mut scenario = parse(&text, &source_name)?;
+    scenario.source = Some(path.to_path_buf());
+    Ok(scenario)
+}
+
+/// Parse and validate scenario text; `source_name` labels the errors (a file name).
+pub fn parse(text: &str, source_name: &str) -> Result<Scenario, ScenarioError> {
+    let doc = DeTable::parse(text).map_err(|e| ScenarioError {
+        source_name: source_name.to_string(),
+        line: e.span().map(|s| line_of(text, s.start)),
+        key: String::new(),
+        value: None,
+        kind: ErrorKind::Syntax,
+        message: format!("TOML syntax: {}", one_line(e.message())),
+    })?;
+    let index = SpanIndex::new(doc.get_ref());
+    let cx = Ctx {
+        text,
+        source: source_name,
+        index: &index,
+    };
+    let raw: RawScenario = toml::from_str(text).map_err(|e| serde_error(&e, &cx))?;
+    validate(&raw, &cx)
+}
+
+/// Tables at the top level of the schema that are required.
+const REQUIRED_TABLES: [&str; 3] = ["process_surface", "ice_material", "plate"];
+
+/// Turn a toml/serde error (unknown key, missing key, wrong type) into a one-line
+/// error naming the key path.
+fn serde_error(e: &toml::de::Error, cx: &Ctx<'_>) -> ScenarioError {
+    let msg = one_line(e.message());
+    // The document root has the empty span 0..0: an error there concerns no key.
+    let offset = e.span().filter(|s| !s.is_empty()).map(|s| s.start);
+    let at = offset
+        .and_then(|o| cx.index.path_at(o))
+        .unwrap_or("")
+        .to_string();
+    let line = offset.map(|o| line_of(cx.text, o));
+    let make = |key: String, kind: ErrorKind, message: String| ScenarioError {
+        source_name: cx.source.to_string(),
+        line,
+        key,
+        value: None,
+        kind,
+        message,
+    };
+    if let Some(rest) = msg.strip_prefix("unknown field `") {
+        let (field, expected) = rest.split_once('`').unwrap_or((rest, ""));
+        let key = if at.is_empty() {
+            field.to_string()
+        } else {
+            at.clone()
+        };
+        let expected = expected.trim_start_matches(',').trim();
+        let message = if expected.is_empty() {
+            "unknown key".to_string()
+        } else {
+            format!("unknown key ({})", friendly(expected))
+        };
+        return make(key, ErrorKind::UnknownKey, message);
+    }
+    if let Some(rest) = msg.strip_prefix("missing field `") {
+        let field = rest.split('`').next().unwrap_or(rest);
+        let key = if at.is_empty() {
+            field.to_string()
+        } else {
+            format!("{at}.{field}")
+        };
+        let message = if at.is_empty() && REQUIRED_TABLES.contains(&field) {
+            format!("missing required table [{field}]")
+        } else if at.is_empty() {
+            "missing required key".to_string()
+        } else if at.ends_with(']') {
+            format!("missing required key `{field}` in this entry")
+        } else {
+            format!("missing required key `{field}` in [{at}]")
+        };
+        return make(key, ErrorKind::MissingKey, message);
+    }
+    if let Some(rest) = msg.strip_prefix("unknown variant ") {
+        return make(
+            at,
+            ErrorKind::InvalidValue,
+            format!("unknown value {}", friendly(rest)),
+        );
+    }
+    if let Some(rest) = msg.strip_prefix("invalid type: ") {
+        let rest = if let Some(r) = rest.strip_prefix("sequence") {
+            format!("array{r}")
+        } else if let Some(r) = rest.strip_prefix("map") {
+            format!("table{r}")
+        } else {
+            rest.to_string()
+        };
+        return make(
+            at,
+            ErrorKind::WrongType,
+            format!("wrong type: {}", friendly(&rest)),
+        );
+    }
+    if msg.starts_with("wanted string or table") {
+        // An enum key (`kind`, `facet`, ...) given a number, array or boolean.
+        return make(
+            at,
+            ErrorKind::WrongType,
+            "wrong type: expected a string (one of the documented names)".to_string(),
+        );
+    }
+    if let Some(rest) = msg.strip_prefix("invalid value: ") {
+        return make(
+            at,
+            ErrorKind::WrongType,
+            format!("invalid value: {}", friendly(rest)),
+        );
+    }
+    make(at, ErrorKind::InvalidValue, friendly(&msg))
+}
+
+/// Replace serde's Rust type names by TOML words.
+fn friendly(s: &str) -> String {
+    const ENUMS: [(&str, &str); 9] = [
+        ("RawShape", "\"pyramid\""),
+        ("RawFacet", "\"flat\" or \"curved\""),
+        ("RawMass", "\"full\" or \"split\""),
+        ("RawPlateKind", "\"elastic\" or \"rigid\""),
+        ("RawIceShape", "\"ellipsoid\" or \"box\""),
+        ("RawSet", "\"M1\" or \"M2\""),
+        ("RawTrigger", "\"depth\" or \"time\""),
+        ("RawSpallEvent", "a table { time | depth, kill }"),
+        ("RawKill", "a table { set, layer, quadrant }"),
+    ];
+    let mut out = s
+        .replace("expected f64", "expected a number")
+        .replace("expected i64", "expected an integer")
+        .replace("expected a sequence", "expected an array")
+        .replace(" as i128", "");
+    for (rust, toml) in ENUMS {
+        out = out
+            .replace(
+                &format!("expected enum {rust}"),
+                &format!("expected {toml}"),
+            )
+            .replace(
+                &format!("expected struct {rust}"),
+                &format!("expected {toml}"),
+            );
+    }
+    if let Some(i) = out.find("expected struct Raw") {
+        out.replace_range(i.., "expected a table");
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn friendly_names() {
+        assert_eq!(
+            friendly("string \"s\", expected f64"),
+            "string \"s\", expected a number"
+        );
+        assert_eq!(
+            friendly("integer `3`, expected struct RawPlate"),
+            "integer `3`, expected a table"
+        );
+        assert_eq!(
+            friendly("integer `3`, expected enum RawFacet"),
+            "integer `3`, expected \"flat\" or \"curved\""
+        );
+    }
+}

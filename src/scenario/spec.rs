@@ -1,0 +1,342 @@
+//! The validated scenario: every value checked, every default filled in, SI units.
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::spalls::{PlanSpec, SpallEvent};
+
+/// A scenario ready to run. Built only by [`super::parse`] / [`super::load`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Scenario {
+    /// Free-text name (`name`), non-empty.
+    pub name: String,
+    /// File the scenario was loaded from (None when parsed from text).
+    pub source: Option<PathBuf>,
+    pub process_surface: ProcessSurfaceSpec,
+    /// `[ice_material]`: shared by the M1 and M2 facets.
+    pub ice_material: IceMaterialSpec,
+    pub plate: PlateSpec,
+    /// An indentation test or an impact.
+    pub kind: RunKind,
+    /// `spalls.events` in the order written (empty when none).
+    pub spalls: Vec<SpallEvent>,
+    /// Settings of the three-stage plan (defaults when `[spalls]` has none).
+    pub plan: PlanSpec,
+    pub solver: SolverSpec,
+    pub output: OutputSpec,
+    /// Settings that are valid but unusual (the CLI prints them as `warning: ...`).
+    pub warnings: Vec<String>,
+}
+
+impl Scenario {
+    /// `"indentation"` or `"impact"`.
+    pub fn kind_name(&self) -> &'static str {
+        match self.kind {
+            RunKind::Indentation(_) => "indentation",
+            RunKind::Impact(_) => "impact",
+        }
+    }
+
+    /// Simulated time a run lasts at most, s: the indentation duration or the impact's
+    /// `max_duration`.
+    pub fn end_time_s(&self) -> f64 {
+        match &self.kind {
+            RunKind::Indentation(i) => i.duration_s,
+            RunKind::Impact(i) => i.max_duration_s,
+        }
+    }
+}
+
+/// Process-surface geometry (`[process_surface]`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProcessSurfaceSpec {
+    pub shape: SurfaceShape,
+    /// Side of the square base, m.
+    pub base_m: f64,
+    /// Face slope, degrees, in (0, 45).
+    pub slope_deg: f64,
+    /// Number of active layers (>= 1), layer 1 on top.
+    pub layers: usize,
+    /// Vertical thickness of each layer, m.
+    pub layer_thickness_m: f64,
+    /// Flat or curved (concave) facet tops.
+    pub facet: FacetShape,
+    /// In-plane target size of the facet mesh, m (default 0.03).
+    pub element_size_m: f64,
+    /// Elements through each layer's thickness (default 2).
+    pub elements_per_layer: usize,
+}
+
+impl ProcessSurfaceSpec {
+    /// Height of the apex above the base edges, m: `base/2 * tan(slope)`.
+    pub fn apex_height_m(&self) -> f64 {
+        0.5 * self.base_m * self.slope_deg.to_radians().tan()
+    }
+
+    /// Vertical thickness of all active layers together, m.
+    pub fn active_thickness_m(&self) -> f64 {
+        self.layers as f64 * self.layer_thickness_m
+    }
+
+    /// Rough number of facet hexahedra (M1 and M2 sets together):
+    /// `2 * layers * elements_per_layer * base^2 / element_size^2`.
+    pub fn estimated_hexahedra(&self) -> f64 {
+        estimate_hexahedra(
+            self.base_m,
+            self.element_size_m,
+            self.layers,
+            self.elements_per_layer,
+        )
+    }
+}
+
+pub(crate) fn estimate_hexahedra(base: f64, element_size: f64, layers: usize, epl: usize) -> f64 {
+    2.0 * layers as f64 * epl as f64 * (base / element_size).powi(2)
+}
+
+/// Shape of the process surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum SurfaceShape {
+    /// Four-sided pyramid, one triangular facet per quadrant and layer.
+    Pyramid,
+}
+
+/// Facet top shape.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum FacetShape {
+    /// Plane facet tops.
+    Flat,
+    /// Concave facet tops: the ridges along the diagonals stand `depth_m` above the
+    /// valleys between them (paper Figure 14).
+    Curved {
+        /// Depth of the valleys below the ridges, m (default 0.25 * layer thickness).
+        depth_m: f64,
+    },
+}
+
+/// How the ice density is given to the coincident M1 and M2 facet copies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum FacetMass {
+    /// Each copy carries the full density (as in the paper).
+    Full,
+    /// The two copies share it: each carries half.
+    Split,
+}
+
+/// Facet ice material (`[ice_material]`): crushable foam, Poisson 0.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IceMaterialSpec {
+    /// Ice density, kg/m3.
+    pub density_kg_m3: f64,
+    /// Young's modulus, Pa.
+    pub youngs_modulus_pa: f64,
+    /// Viscous damping, fraction of critical, in [0, 1].
+    pub damping_ratio: f64,
+    /// M1 (hard) yield curve: (volumetric strain, yield stress Pa), first strain 0,
+    /// strictly increasing strain, stresses >= 0.
+    pub m1_curve: Vec<(f64, f64)>,
+    /// M2 (crushed) yield curve, same form as `m1_curve`.
+    pub m2_curve: Vec<(f64, f64)>,
+    /// Tension cutoff stress, Pa (>= 0; default 0: no tension).
+    pub tension_cutoff_pa: f64,
+    /// Mass sharing of the two copies (default full).
+    pub mass: FacetMass,
+}
+
+impl IceMaterialSpec {
+    /// Density each facet copy (M1 or M2) carries, kg/m3.
+    pub fn facet_density_kg_m3(&self) -> f64 {
+        match self.mass {
+            FacetMass::Full => self.density_kg_m3,
+            FacetMass::Split => 0.5 * self.density_kg_m3,
+        }
+    }
+}
+
+/// The crushing plate (`[plate]`): the hull panel in an impact.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum PlateSpec {
+    Elastic(ElasticPlateSpec),
+    Rigid(RigidPlateSpec),
+}
+
+impl PlateSpec {
+    /// In-plane size [x, y], m.
+    pub fn size_m(&self) -> [f64; 2] {
+        match self {
+            PlateSpec::Elastic(p) => p.size_m,
+            PlateSpec::Rigid(p) => p.size_m,
+        }
+    }
+}
+
+/// Elastic (Mindlin) plate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ElasticPlateSpec {
+    /// In-plane size [x, y], m (default [3.2, 3.2]).
+    pub size_m: [f64; 2],
+    /// Thickness, m (default 0.6).
+    pub thickness_m: f64,
+    /// Density, kg/m3 (default 2000).
+    pub density_kg_m3: f64,
+    /// Young's modulus, Pa (default 100e9).
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio in [0, 0.5) (default 0.3).
+    pub poisson: f64,
+    /// Shell elements [nx, ny] (default: about the facet element size, at least 4).
+    pub elements: [usize; 2],
+}
+
+/// Rigid plate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RigidPlateSpec {
+    /// In-plane size [x, y], m (default: the process-surface base).
+    pub size_m: [f64; 2],
+}
+
+/// What drives the plate.
+// Built once per scenario: the size difference of the variants costs nothing.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum RunKind {
+    /// Prescribed-rate indentation test (`[indentation]`).
+    Indentation(IndentationSpec),
+    /// Ship / ice impact of two rigid bodies (`[ship]`, `[ice]`, `[impact]`).
+    Impact(ImpactSpec),
+}
+
+/// `[indentation]`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IndentationSpec {
+    /// Speed of the plate corners (or rigid plate) towards the ice, m/s.
+    pub rate_m_s: f64,
+    /// Test duration, s.
+    pub duration_s: f64,
+    /// Times of the snapshot images, s, ascending, within [0, duration] (default: the
+    /// paper's ten image times scaled to the duration).
+    pub image_times_s: Vec<f64>,
+}
+
+/// Image times of the paper's Figures (for its 1.0 s test), s.
+pub const PAPER_IMAGE_TIMES_S: [f64; 10] = [
+    0.10, 0.199, 0.299, 0.302, 0.449, 0.452, 0.60, 0.715, 0.80, 0.802,
+];
+
+/// `[ship]`, `[ice]` and `[impact]` together.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ImpactSpec {
+    pub ship: ShipSpec,
+    pub ice: IceBodySpec,
+    /// Outward unit normal of the ice at the impact site, world frame.
+    pub normal: [f64; 3],
+    /// Impact site on the ice surface, world frame, m.
+    pub site_m: [f64; 3],
+    /// True when `impact.site` was given; false when it is the ice surface point
+    /// along `normal` from the ice centre.
+    pub site_given: bool,
+    /// Time limit of one impact, s (default 2.0).
+    pub max_duration_s: f64,
+    /// Coulomb friction coefficient hull-ice, in [0, 1] (default 0).
+    pub friction: f64,
+}
+
+impl ImpactSpec {
+    /// Closing speed of the bodies along the normal, m/s (> 0 after validation):
+    /// `(v_ship - v_ice) . (-n)`.
+    pub fn closing_speed_m_s(&self) -> f64 {
+        closing_speed(
+            &self.ship.velocity_m_s,
+            &self.ice.velocity_m_s,
+            &self.normal,
+        )
+    }
+}
+
+pub(crate) fn closing_speed(v_ship: &[f64; 3], v_ice: &[f64; 3], n: &[f64; 3]) -> f64 {
+    -((v_ship[0] - v_ice[0]) * n[0] + (v_ship[1] - v_ice[1]) * n[1] + (v_ship[2] - v_ice[2]) * n[2])
+}
+
+/// Sea-water density used to size a ship from its mass, kg/m3.
+pub const SEA_WATER_DENSITY_KG_M3: f64 = 1025.0;
+/// Block coefficient used to size a ship from its mass.
+pub const SHIP_BLOCK_COEFFICIENT: f64 = 0.7;
+/// Bulk-ice density used to size an ice body from its mass, kg/m3.
+pub const BULK_ICE_DENSITY_KG_M3: f64 = 900.0;
+
+/// The ship (`[ship]`), a rigid body.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShipSpec {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Velocity of the centre of mass, world frame, m/s.
+    pub velocity_m_s: [f64; 3],
+    /// Added (hydrodynamic) mass along the impact normal, fraction of `mass_kg`.
+    pub added_mass: f64,
+    /// Box [length, beam, depth], m (given, or from the mass: see `docs/scenario.md`).
+    pub dimensions_m: [f64; 3],
+    /// Principal moments [Ixx, Iyy, Izz] about the centre of mass, kg m2 (given, or
+    /// those of a solid box of `dimensions_m`).
+    pub inertia_kg_m2: [f64; 3],
+    /// Centre of mass, world frame, m; None: placed so the hull panel starts touching
+    /// the patch apex.
+    pub position_m: Option<[f64; 3]>,
+    /// [roll, pitch, yaw], degrees (default 0).
+    pub orientation_deg: [f64; 3],
+}
+
+/// Shape of the bulk ice body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum IceShape {
+    Ellipsoid,
+    Box,
+}
+
+/// The bulk ice body (`[ice]`), a rigid body, axis-aligned with the world frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IceBodySpec {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Velocity, world frame, m/s.
+    pub velocity_m_s: [f64; 3],
+    /// Added mass along the impact normal, fraction of `mass_kg`.
+    pub added_mass: f64,
+    /// Ellipsoid (default) or box.
+    pub shape: IceShape,
+    /// Full extents [a, b, c] along world x, y, z, m (default: a sphere of bulk-ice
+    /// density 900 kg/m3 with that mass).
+    pub dimensions_m: [f64; 3],
+    /// Principal moments [Ixx, Iyy, Izz], kg m2 (given, or those of the solid shape).
+    pub inertia_kg_m2: [f64; 3],
+    /// Centre of mass, world frame, m (default the origin).
+    pub position_m: [f64; 3],
+}
+
+/// `[solver]`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolverSpec {
+    /// Fraction of the stable time step used, in (0, 1] (default 0.9).
+    pub time_step_safety: f64,
+    /// Flanagan-Belytschko viscous hourglass coefficient, in [0, 0.3] (default 0.1).
+    pub hourglass: f64,
+    /// Bulk viscosity [quadratic, linear] coefficients (default [1.5, 0.06]).
+    pub bulk_viscosity: [f64; 2],
+    /// Contact penalty scale factor, > 0 (default 0.1).
+    pub contact_penalty: f64,
+    /// Output sampling interval, s (default end time / 2000).
+    pub sample_interval_s: f64,
+    /// Worker threads (None: all cores).
+    pub threads: Option<usize>,
+    /// Fixed time step, s (None: the stable step times `time_step_safety`).
+    pub time_step_s: Option<f64>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputSpec {
+    /// Times of the top-view contact-pressure maps, s, ascending (default: the
+    /// indentation image times; for impacts empty, meaning the report chooses).
+    pub pressure_map_times_s: Vec<f64>,
+    /// Write PNG plots (default true).
+    pub plots: bool,
+}

@@ -1,0 +1,1027 @@
+//! Raw TOML structs -> validated [`Scenario`]: every range, every cross-check, every
+//! default. The first problem found is returned as a one-line [`ScenarioError`].
+
+use std::collections::HashMap;
+
+use super::check::{Ctx, Range, Res};
+use super::error::{fmt_list, fmt_num, ErrorKind};
+use super::schema::*;
+use super::spalls::{FacetRef, FacetSet, PlanSpec, PlanTrigger, SpallEvent, SpallTrigger};
+use super::spec::*;
+
+/// Largest number of active layers accepted.
+pub const MAX_LAYERS: i64 = 100;
+/// Largest number of elements through one layer's thickness.
+pub const MAX_ELEMENTS_PER_LAYER: i64 = 20;
+/// Largest estimated number of facet hexahedra (M1 + M2) accepted.
+pub const MAX_HEXAHEDRA: f64 = 2.0e6;
+/// Largest number of plate shell elements accepted.
+pub const MAX_SHELLS: usize = 1_000_000;
+/// Largest number of output samples per run.
+pub const MAX_SAMPLES: f64 = 1.0e6;
+/// Largest number of time steps a fixed `solver.time_step` may ask for.
+pub const MAX_FIXED_STEPS: f64 = 1.0e9;
+
+const MESH_FIX: &str = "raise process_surface.element_size or reduce layers / elements_per_layer";
+
+/// Validate a parsed file.
+pub(crate) fn validate(raw: &RawScenario, cx: &Ctx<'_>) -> Res<Scenario> {
+    let mut warnings = Vec::new();
+    let name = raw.name.trim();
+    if name.is_empty() {
+        return Err(cx.invalid("name", "\"\"".into(), "must not be empty"));
+    }
+    let ps = process_surface(&raw.process_surface, cx, &mut warnings)?;
+    let ice_material = ice_material(&raw.ice_material, cx)?;
+    let plate = plate(&raw.plate, &ps, cx)?;
+    let kind = run_kind(raw, &ps, cx)?;
+    let end = match &kind {
+        RunKind::Indentation(i) => i.duration_s,
+        RunKind::Impact(i) => i.max_duration_s,
+    };
+    let end_key = match &kind {
+        RunKind::Indentation(_) => "indentation.duration",
+        RunKind::Impact(_) => "impact.max_duration",
+    };
+    let (spalls, plan) = spalls(raw.spalls.as_ref(), &ps, end, end_key, cx, &mut warnings)?;
+    let solver = solver(raw.solver.as_ref(), end, end_key, cx, &mut warnings)?;
+    let output = output(raw.output.as_ref(), &kind, end, end_key, cx)?;
+    Ok(Scenario {
+        name: name.to_string(),
+        source: None,
+        process_surface: ps,
+        ice_material,
+        plate,
+        kind,
+        spalls,
+        plan,
+        solver,
+        output,
+        warnings,
+    })
+}
+
+fn process_surface(
+    r: &RawProcessSurface,
+    cx: &Ctx<'_>,
+    warnings: &mut Vec<String>,
+) -> Res<ProcessSurfaceSpec> {
+    let shape = match r.shape {
+        RawShape::Pyramid => SurfaceShape::Pyramid,
+    };
+    let base = cx.positive("process_surface.base", r.base, "m")?;
+    let slope = cx.in_range(
+        "process_surface.slope_deg",
+        r.slope_deg,
+        Range::open(0.0, 45.0),
+        "deg",
+    )?;
+    let layers = cx.int("process_surface.layers", r.layers, 1, MAX_LAYERS)?;
+    let t = cx.positive("process_surface.layer_thickness", r.layer_thickness, "m")?;
+    let es = cx.positive(
+        "process_surface.element_size",
+        r.element_size.unwrap_or(0.03),
+        "m",
+    )?;
+    let epl = cx.int(
+        "process_surface.elements_per_layer",
+        r.elements_per_layer.unwrap_or(2),
+        1,
+        MAX_ELEMENTS_PER_LAYER,
+    )?;
+    let apex = 0.5 * base * slope.to_radians().tan();
+    let facet = match (r.facet, r.curvature) {
+        (RawFacet::Flat, None) => FacetShape::Flat,
+        (RawFacet::Flat, Some(c)) => {
+            return Err(cx.invalid(
+                "process_surface.curvature",
+                fmt_num(c),
+                "applies only to facet = \"curved\": remove it or set process_surface.facet = \"curved\"",
+            ))
+        }
+        (RawFacet::Curved, c) => {
+            let key = "process_surface.curvature";
+            let depth = cx.positive(key, c.unwrap_or(0.25 * t), "m")?;
+            if depth >= apex {
+                return Err(cx.invalid(
+                    key,
+                    fmt_num(depth),
+                    format!(
+                        "valley depth must be < the apex height base/2*tan(slope) = {} m",
+                        fmt_num(apex)
+                    ),
+                ));
+            }
+            FacetShape::Curved { depth_m: depth }
+        }
+    };
+
+    // Mesh resolution: a facet is a triangle with sides base, base/sqrt2, base/sqrt2.
+    let max_es = base / 4.0;
+    let shortest_side = base / std::f64::consts::SQRT_2;
+    let along_side = (shortest_side / es).round();
+    if es > max_es || along_side < 2.0 {
+        return Err(cx.invalid(
+            "process_surface.element_size",
+            fmt_num(es),
+            format!(
+                "mesh too coarse ({along_side} elements along the shortest facet side, need >= 2): \
+                 set element_size <= base/4 = {} m",
+                fmt_num(max_es)
+            ),
+        ));
+    }
+    let hexes = estimate_hexahedra(base, es, layers, epl);
+    if hexes > MAX_HEXAHEDRA {
+        let need = base * (2.0 * layers as f64 * epl as f64 / MAX_HEXAHEDRA).sqrt();
+        return Err(cx.invalid(
+            "process_surface.element_size",
+            fmt_num(es),
+            format!(
+                "mesh too fine: about {} facet hexahedra (limit {}): set element_size >= {} m, or {}",
+                fmt_num(hexes.round()),
+                fmt_num(MAX_HEXAHEDRA),
+                fmt_num(need),
+                MESH_FIX
+            ),
+        ));
+    }
+    let aspect = es / (t / epl as f64);
+    if aspect > 10.0 {
+        warnings.push(format!(
+            "process_surface: facet elements are {} times wider than tall (element_size {} m, \
+             layer_thickness/elements_per_layer {} m); the stable time step follows the height",
+            fmt_num((aspect * 10.0).round() / 10.0),
+            fmt_num(es),
+            fmt_num(t / epl as f64)
+        ));
+    }
+    Ok(ProcessSurfaceSpec {
+        shape,
+        base_m: base,
+        slope_deg: slope,
+        layers,
+        layer_thickness_m: t,
+        facet,
+        element_size_m: es,
+        elements_per_layer: epl,
+    })
+}
+
+fn ice_material(r: &RawIceMaterial, cx: &Ctx<'_>) -> Res<IceMaterialSpec> {
+    Ok(IceMaterialSpec {
+        density_kg_m3: cx.positive("ice_material.density", r.density, "kg/m3")?,
+        youngs_modulus_pa: cx.positive("ice_material.youngs_modulus", r.youngs_modulus, "Pa")?,
+        damping_ratio: cx.in_range(
+            "ice_material.damping",
+            r.damping,
+            Range::closed(0.0, 1.0),
+            "fraction of critical",
+        )?,
+        m1_curve: curve("ice_material.m1_curve", &r.m1_curve, cx)?,
+        m2_curve: curve("ice_material.m2_curve", &r.m2_curve, cx)?,
+        tension_cutoff_pa: cx.non_negative(
+            "ice_material.tension_cutoff",
+            r.tension_cutoff.unwrap_or(0.0),
+            "Pa",
+        )?,
+        mass: match r.mass.unwrap_or(RawMass::Full) {
+            RawMass::Full => FacetMass::Full,
+            RawMass::Split => FacetMass::Split,
+        },
+    })
+}
+
+/// A yield curve `[[strain, stress], ...]`.
+fn curve(key: &str, pts: &[Vec<f64>], cx: &Ctx<'_>) -> Res<Vec<(f64, f64)>> {
+    if pts.len() < 2 {
+        return Err(cx.invalid(
+            key,
+            format!("<{} point(s)>", pts.len()),
+            "needs >= 2 points [volumetric strain, yield stress Pa]",
+        ));
+    }
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
+    for (i, p) in pts.iter().enumerate() {
+        let k = format!("{key}[{i}]");
+        let [strain, stress] = cx.fixed::<2>(&k, p, "[volumetric strain, yield stress Pa]")?;
+        if i == 0 && strain != 0.0 {
+            return Err(cx.invalid(&k, fmt_list(p), "the first point's strain must be 0"));
+        }
+        if let Some(&(prev, _)) = out.last() {
+            if strain <= prev {
+                return Err(cx.invalid(
+                    &k,
+                    fmt_list(p),
+                    format!(
+                        "strains must increase strictly: {} is not > the previous {}",
+                        fmt_num(strain),
+                        fmt_num(prev)
+                    ),
+                ));
+            }
+        }
+        if strain > 1.0 {
+            return Err(cx.invalid(&k, fmt_list(p), "volumetric strain 1 - V/V0 must be <= 1"));
+        }
+        if stress < 0.0 {
+            return Err(cx.invalid(&k, fmt_list(p), "yield stress must be >= 0 (Pa)"));
+        }
+        out.push((strain, stress));
+    }
+    if out.iter().all(|&(_, s)| s == 0.0) {
+        return Err(cx.invalid(
+            key,
+            "<all stresses 0>".into(),
+            "all yield stresses are 0: the foam would carry no load",
+        ));
+    }
+    Ok(out)
+}
+
+fn plate(r: &RawPlate, ps: &ProcessSurfaceSpec, cx: &Ctx<'_>) -> Res<PlateSpec> {
+    let size = match &r.size {
+        Some(s) => Some(cx.fixed_positive::<2>("plate.size", s, "[x, y]", "m")?),
+        None => None,
+    };
+    let spec = match r.kind {
+        RawPlateKind::Rigid => {
+            let elastic_only = [
+                ("plate.thickness", r.thickness.map(fmt_num)),
+                ("plate.density", r.density.map(fmt_num)),
+                ("plate.youngs_modulus", r.youngs_modulus.map(fmt_num)),
+                ("plate.poisson", r.poisson.map(fmt_num)),
+                (
+                    "plate.elements",
+                    r.elements
+                        .as_ref()
+                        .map(|e| format!("{:?}", e).replace(',', ", ").replace("  ", " ")),
+                ),
+            ];
+            for (key, value) in elastic_only {
+                if let Some(v) = value {
+                    return Err(cx.invalid(
+                        key,
+                        v,
+                        "applies only to plate.kind = \"elastic\": remove it or set kind = \"elastic\"",
+                    ));
+                }
+            }
+            PlateSpec::Rigid(RigidPlateSpec {
+                size_m: size.unwrap_or([ps.base_m, ps.base_m]),
+            })
+        }
+        RawPlateKind::Elastic => {
+            let size_m = size.unwrap_or([3.2, 3.2]);
+            let thickness = cx.positive("plate.thickness", r.thickness.unwrap_or(0.6), "m")?;
+            if thickness >= size_m[0].min(size_m[1]) {
+                return Err(cx.invalid(
+                    "plate.thickness",
+                    fmt_num(thickness),
+                    format!(
+                        "must be < the plate's smaller side {} m (plate.size)",
+                        fmt_num(size_m[0].min(size_m[1]))
+                    ),
+                ));
+            }
+            let density = cx.positive("plate.density", r.density.unwrap_or(2000.0), "kg/m3")?;
+            let e = cx.positive(
+                "plate.youngs_modulus",
+                r.youngs_modulus.unwrap_or(100e9),
+                "Pa",
+            )?;
+            let nu = cx.in_range(
+                "plate.poisson",
+                r.poisson.unwrap_or(0.3),
+                Range::closed_open(0.0, 0.5),
+                "-",
+            )?;
+            let elements = match &r.elements {
+                Some(e) => {
+                    if e.len() != 2 {
+                        return Err(cx.invalid(
+                            "plate.elements",
+                            format!("<{} integer(s)>", e.len()),
+                            format!("expected 2 integers [nx, ny], got {}", e.len()),
+                        ));
+                    }
+                    [
+                        cx.int("plate.elements[0]", e[0], 2, 2000)?,
+                        cx.int("plate.elements[1]", e[1], 2, 2000)?,
+                    ]
+                }
+                None => {
+                    let n = |len: f64| (len / ps.element_size_m).round().clamp(4.0, 1.0e9) as usize;
+                    [n(size_m[0]), n(size_m[1])]
+                }
+            };
+            let shells = elements[0].saturating_mul(elements[1]);
+            if shells > MAX_SHELLS {
+                let key = if r.elements.is_some() {
+                    "plate.elements"
+                } else {
+                    "plate.size"
+                };
+                return Err(cx.invalid(
+                    key,
+                    format!("[{}, {}] elements", elements[0], elements[1]),
+                    format!(
+                        "too many plate shells ({shells}, limit {MAX_SHELLS}): give fewer plate.elements \
+                         or a smaller plate.size"
+                    ),
+                ));
+            }
+            PlateSpec::Elastic(ElasticPlateSpec {
+                size_m,
+                thickness_m: thickness,
+                density_kg_m3: density,
+                youngs_modulus_pa: e,
+                poisson: nu,
+                elements,
+            })
+        }
+    };
+    let s = spec.size_m();
+    if s[0] < ps.base_m || s[1] < ps.base_m {
+        return Err(cx.invalid(
+            "plate.size",
+            fmt_list(&s),
+            format!(
+                "the plate must cover the process-surface base: make both sides >= process_surface.base = {} m",
+                fmt_num(ps.base_m)
+            ),
+        ));
+    }
+    Ok(spec)
+}
+
+fn run_kind(raw: &RawScenario, ps: &ProcessSurfaceSpec, cx: &Ctx<'_>) -> Res<RunKind> {
+    let impact_tables = [
+        ("ship", raw.ship.is_some()),
+        ("ice", raw.ice.is_some()),
+        ("impact", raw.impact.is_some()),
+    ];
+    let any_impact = impact_tables.iter().any(|&(_, p)| p);
+    match (&raw.indentation, any_impact) {
+        (Some(_), true) => Err(cx.err(
+            "indentation",
+            None,
+            ErrorKind::InvalidValue,
+            "both [indentation] and impact tables ([ship], [ice], [impact]) are given: keep exactly one run kind",
+        )),
+        (None, false) => Err(cx.err(
+            "indentation",
+            None,
+            ErrorKind::MissingKey,
+            "no run kind: add [indentation] (rate, duration) or the impact tables [ship], [ice] and [impact]",
+        )),
+        (Some(ind), false) => Ok(RunKind::Indentation(indentation(ind, ps, cx)?)),
+        (None, true) => {
+            if let Some(&(missing, _)) = impact_tables.iter().find(|&&(_, p)| !p) {
+                return Err(cx.err(
+                    missing,
+                    None,
+                    ErrorKind::MissingKey,
+                    format!("missing table [{missing}]: an impact needs [ship], [ice] and [impact]"),
+                ));
+            }
+            match (&raw.ship, &raw.ice, &raw.impact) {
+                (Some(s), Some(i), Some(m)) => Ok(RunKind::Impact(impact(s, i, m, ps, cx)?)),
+                _ => Err(cx.err(
+                    "impact",
+                    None,
+                    ErrorKind::MissingKey,
+                    "an impact needs [ship], [ice] and [impact]",
+                )),
+            }
+        }
+    }
+}
+
+fn indentation(r: &RawIndentation, ps: &ProcessSurfaceSpec, cx: &Ctx<'_>) -> Res<IndentationSpec> {
+    let rate = cx.positive("indentation.rate", r.rate, "m/s")?;
+    let duration = cx.positive("indentation.duration", r.duration, "s")?;
+    let travel = rate * duration;
+    let stack = ps.active_thickness_m();
+    if travel >= stack {
+        return Err(cx.invalid(
+            "indentation.duration",
+            fmt_num(duration),
+            format!(
+                "rate * duration = {} m of plate travel would reach the rigid base under the apex \
+                 (active layers {} m thick): shorten indentation.duration or add process_surface.layers",
+                fmt_num(travel),
+                fmt_num(stack)
+            ),
+        ));
+    }
+    let image_times_s = match &r.image_times {
+        Some(ts) => cx.times_within(
+            "indentation.image_times",
+            ts,
+            duration,
+            "indentation.duration",
+        )?,
+        None => PAPER_IMAGE_TIMES_S
+            .iter()
+            .map(|t| t * duration / 1.0)
+            .collect(),
+    };
+    Ok(IndentationSpec {
+        rate_m_s: rate,
+        duration_s: duration,
+        image_times_s,
+    })
+}
+
+/// Default ship box [length, beam, depth] from its mass: displaced volume
+/// `V = m / 1025 = Cb L B T` with `Cb = 0.7`, `L = 6 B`, draught `T = B / 3`, and the
+/// hull depth `D = 1.5 T`.
+pub fn default_ship_dimensions(mass_kg: f64) -> [f64; 3] {
+    let volume = mass_kg / SEA_WATER_DENSITY_KG_M3;
+    // V = Cb * 6B * B * B/3 = 2 Cb B^3
+    let beam = (volume / (2.0 * SHIP_BLOCK_COEFFICIENT)).cbrt();
+    let draught = beam / 3.0;
+    [6.0 * beam, beam, 1.5 * draught]
+}
+
+/// Principal moments of a solid box of full extents `d`, kg m2.
+pub fn box_inertia(mass_kg: f64, d: [f64; 3]) -> [f64; 3] {
+    let k = mass_kg / 12.0;
+    [
+        k * (d[1] * d[1] + d[2] * d[2]),
+        k * (d[0] * d[0] + d[2] * d[2]),
+        k * (d[0] * d[0] + d[1] * d[1]),
+    ]
+}
+
+/// Principal moments of a solid ellipsoid of full extents `d`, kg m2.
+pub fn ellipsoid_inertia(mass_kg: f64, d: [f64; 3]) -> [f64; 3] {
+    let (a, b, c) = (0.5 * d[0], 0.5 * d[1], 0.5 * d[2]);
+    let k = mass_kg / 5.0;
+    [
+        k * (b * b + c * c),
+        k * (a * a + c * c),
+        k * (a * a + b * b),
+    ]
+}
+
+/// Diameter of a sphere of bulk ice (900 kg/m3) of this mass, m.
+pub fn ice_sphere_diameter(mass_kg: f64) -> f64 {
+    (6.0 * mass_kg / (std::f64::consts::PI * BULK_ICE_DENSITY_KG_M3)).cbrt()
+}
+
+/// Distance from the centre of an axis-aligned body of full extents `d` to its surface
+/// along the unit direction `n`, m.
+pub fn surface_distance(shape: IceShape, d: [f64; 3], n: [f64; 3]) -> f64 {
+    match shape {
+        IceShape::Ellipsoid => {
+            let s: f64 = (0..3).map(|i| (n[i] / (0.5 * d[i])).powi(2)).sum();
+            1.0 / s.sqrt()
+        }
+        IceShape::Box => (0..3)
+            .filter(|&i| n[i] != 0.0)
+            .map(|i| 0.5 * d[i] / n[i].abs())
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
+fn inertia(key: &str, given: Option<&Vec<f64>>, default: [f64; 3], cx: &Ctx<'_>) -> Res<[f64; 3]> {
+    let Some(v) = given else {
+        return Ok(default);
+    };
+    let i = cx.fixed_positive::<3>(key, v, "[Ixx, Iyy, Izz]", "kg m2")?;
+    let slack = 1e-9 * (i[0] + i[1] + i[2]);
+    for k in 0..3 {
+        let (a, b) = (i[(k + 1) % 3], i[(k + 2) % 3]);
+        if a + b + slack < i[k] {
+            return Err(cx.invalid(
+                key,
+                fmt_list(v),
+                "principal moments of a rigid body must satisfy the triangle inequality \
+                 (each <= the sum of the other two)",
+            ));
+        }
+    }
+    Ok(i)
+}
+
+fn ship(r: &RawShip, cx: &Ctx<'_>) -> Res<ShipSpec> {
+    let mass = cx.positive("ship.mass", r.mass, "kg")?;
+    let velocity = cx.fixed::<3>("ship.velocity", &r.velocity, "[vx, vy, vz] m/s")?;
+    let added = cx.non_negative("ship.added_mass", r.added_mass, "fraction of mass")?;
+    let dims = match &r.dimensions {
+        Some(d) => cx.fixed_positive::<3>("ship.dimensions", d, "[length, beam, depth]", "m")?,
+        None => default_ship_dimensions(mass),
+    };
+    let inertia = inertia(
+        "ship.inertia",
+        r.inertia.as_ref(),
+        box_inertia(mass, dims),
+        cx,
+    )?;
+    let position = match &r.position {
+        Some(p) => Some(cx.fixed::<3>("ship.position", p, "[x, y, z] m")?),
+        None => None,
+    };
+    let orientation = match &r.orientation_deg {
+        Some(o) => cx.fixed::<3>("ship.orientation_deg", o, "[roll, pitch, yaw] deg")?,
+        None => [0.0; 3],
+    };
+    Ok(ShipSpec {
+        mass_kg: mass,
+        velocity_m_s: velocity,
+        added_mass: added,
+        dimensions_m: dims,
+        inertia_kg_m2: inertia,
+        position_m: position,
+        orientation_deg: orientation,
+    })
+}
+
+fn ice_body(r: &RawIce, cx: &Ctx<'_>) -> Res<IceBodySpec> {
+    let mass = cx.positive("ice.mass", r.mass, "kg")?;
+    let velocity = cx.fixed::<3>("ice.velocity", &r.velocity, "[vx, vy, vz] m/s")?;
+    let added = cx.non_negative("ice.added_mass", r.added_mass, "fraction of mass")?;
+    let shape = match r.shape.unwrap_or(RawIceShape::Ellipsoid) {
+        RawIceShape::Ellipsoid => IceShape::Ellipsoid,
+        RawIceShape::Box => IceShape::Box,
+    };
+    let dims = match &r.dimensions {
+        Some(d) => cx.fixed_positive::<3>("ice.dimensions", d, "[a, b, c]", "m")?,
+        None => [ice_sphere_diameter(mass); 3],
+    };
+    let default_inertia = match shape {
+        IceShape::Ellipsoid => ellipsoid_inertia(mass, dims),
+        IceShape::Box => box_inertia(mass, dims),
+    };
+    let inertia = inertia("ice.inertia", r.inertia.as_ref(), default_inertia, cx)?;
+    let position = match &r.position {
+        Some(p) => cx.fixed::<3>("ice.position", p, "[x, y, z] m")?,
+        None => [0.0; 3],
+    };
+    Ok(IceBodySpec {
+        mass_kg: mass,
+        velocity_m_s: velocity,
+        added_mass: added,
+        shape,
+        dimensions_m: dims,
+        inertia_kg_m2: inertia,
+        position_m: position,
+    })
+}
+
+fn impact(
+    rs: &RawShip,
+    ri: &RawIce,
+    rm: &RawImpact,
+    ps: &ProcessSurfaceSpec,
+    cx: &Ctx<'_>,
+) -> Res<ImpactSpec> {
+    let ship = ship(rs, cx)?;
+    let ice = ice_body(ri, cx)?;
+    let smallest = ice
+        .dimensions_m
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    if ps.base_m >= smallest {
+        return Err(cx.invalid(
+            "process_surface.base",
+            fmt_num(ps.base_m),
+            format!(
+                "the patch must fit on the ice: base must be < the ice's smallest extent {} m (ice.dimensions / ice.mass)",
+                fmt_num(smallest)
+            ),
+        ));
+    }
+    let raw_n = cx.fixed::<3>("impact.normal", &rm.normal, "[nx, ny, nz]")?;
+    let len = (raw_n[0] * raw_n[0] + raw_n[1] * raw_n[1] + raw_n[2] * raw_n[2]).sqrt();
+    if !len.is_finite() || len <= 1e-12 {
+        return Err(cx.invalid(
+            "impact.normal",
+            fmt_list(&raw_n),
+            "must not be zero-length: give the ice's outward normal at the impact site",
+        ));
+    }
+    let n = [raw_n[0] / len, raw_n[1] / len, raw_n[2] / len];
+    let max_duration = cx.positive("impact.max_duration", rm.max_duration.unwrap_or(2.0), "s")?;
+    let friction = cx.in_range(
+        "impact.friction",
+        rm.friction.unwrap_or(0.0),
+        Range::closed(0.0, 1.0),
+        "Coulomb coefficient",
+    )?;
+    let c = ice.position_m;
+    let (site, site_given) = match &rm.site {
+        Some(s) => {
+            let p = cx.fixed::<3>("impact.site", s, "[x, y, z] m")?;
+            let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let e = ice.dimensions_m;
+            let reach = 0.5 * (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt() * 1.05;
+            if dist > reach {
+                return Err(cx.invalid(
+                    "impact.site",
+                    fmt_list(&p),
+                    format!(
+                        "is {} m from the ice centre (ice.position) but the ice reaches only {} m: \
+                         give a point on the ice surface",
+                        fmt_num(dist),
+                        fmt_num(reach)
+                    ),
+                ));
+            }
+            (p, true)
+        }
+        None => {
+            let t = surface_distance(ice.shape, ice.dimensions_m, n);
+            ([c[0] + t * n[0], c[1] + t * n[1], c[2] + t * n[2]], false)
+        }
+    };
+    let closing = closing_speed(&ship.velocity_m_s, &ice.velocity_m_s, &n);
+    if !closing.is_finite() || closing <= 0.0 {
+        return Err(cx.invalid(
+            "impact.normal",
+            fmt_list(&raw_n),
+            format!(
+                "bodies never meet: the ship moves towards the ice face at {} m/s \
+                 ((ship.velocity - ice.velocity) . -normal), it must be > 0; check the velocities \
+                 and that the normal points out of the ice towards the ship",
+                fmt_num(closing)
+            ),
+        ));
+    }
+    if let Some(p) = ship.position_m {
+        let outside = (p[0] - site[0]) * n[0] + (p[1] - site[1]) * n[1] + (p[2] - site[2]) * n[2];
+        if !outside.is_finite() || outside <= 0.0 {
+            return Err(cx.invalid(
+                "ship.position",
+                fmt_list(&p),
+                "the ship's centre of mass must lie outside the ice face, on the side impact.normal points to",
+            ));
+        }
+    }
+    Ok(ImpactSpec {
+        ship,
+        ice,
+        normal: n,
+        site_m: site,
+        site_given,
+        max_duration_s: max_duration,
+        friction,
+    })
+}
+
+fn spalls(
+    r: Option<&RawSpalls>,
+    ps: &ProcessSurfaceSpec,
+    end: f64,
+    end_key: &str,
+    cx: &Ctx<'_>,
+    warnings: &mut Vec<String>,
+) -> Res<(Vec<SpallEvent>, PlanSpec)> {
+    let layers = ps.layers;
+    let depth_max = ps.active_thickness_m();
+    let empty = RawSpalls {
+        events: None,
+        count: None,
+        target_fraction: None,
+        trigger: None,
+        iterate: None,
+        tolerance: None,
+    };
+    let r = r.unwrap_or(&empty);
+    let mut events = Vec::new();
+    let mut killed: HashMap<FacetRef, usize> = HashMap::new();
+    for (i, ev) in r.events.iter().flatten().enumerate() {
+        let key = format!("spalls.events[{i}]");
+        let trigger = match (ev.time, ev.depth) {
+            (Some(_), Some(_)) => {
+                return Err(cx.err(
+                    &key,
+                    None,
+                    ErrorKind::InvalidValue,
+                    "give either time (s) or depth (m), not both",
+                ))
+            }
+            (None, None) => {
+                return Err(cx.err(
+                    &key,
+                    None,
+                    ErrorKind::MissingKey,
+                    "needs exactly one of time (s) or depth (m)",
+                ))
+            }
+            (Some(t), None) => {
+                let k = format!("{key}.time");
+                cx.finite(&k, t)?;
+                if !(0.0..=end).contains(&t) {
+                    return Err(cx.invalid(
+                        &k,
+                        fmt_num(t),
+                        format!("must be within [0, {}] s ({end_key})", fmt_num(end)),
+                    ));
+                }
+                SpallTrigger::Time(t)
+            }
+            (None, Some(d)) => {
+                let k = format!("{key}.depth");
+                cx.finite(&k, d)?;
+                if !(0.0..depth_max).contains(&d) {
+                    return Err(cx.invalid(
+                        &k,
+                        fmt_num(d),
+                        format!(
+                            "must be in [0, {}) m (layers * layer_thickness)",
+                            fmt_num(depth_max)
+                        ),
+                    ));
+                }
+                SpallTrigger::Depth(d)
+            }
+        };
+        if ev.kill.is_empty() {
+            return Err(cx.invalid(
+                &format!("{key}.kill"),
+                "[]".into(),
+                "lists no facets: give at least one { set, layer, quadrant }",
+            ));
+        }
+        let mut kill = Vec::with_capacity(ev.kill.len());
+        for (j, k) in ev.kill.iter().enumerate() {
+            let kk = format!("{key}.kill[{j}]");
+            let layer = cx.int(&format!("{kk}.layer"), k.layer, 1, layers as i64)?;
+            let quadrant = cx.int(&format!("{kk}.quadrant"), k.quadrant, 0, 3)?;
+            let facet = FacetRef {
+                set: match k.set {
+                    RawSet::M1 => FacetSet::M1,
+                    RawSet::M2 => FacetSet::M2,
+                },
+                layer,
+                quadrant,
+            };
+            if let Some(&prev) = killed.get(&facet) {
+                return Err(cx.invalid(
+                    &kk,
+                    facet.to_string(),
+                    format!(
+                        "this facet is already killed by spalls.events[{prev}]: a facet dies once"
+                    ),
+                ));
+            }
+            killed.insert(facet, i);
+            kill.push(facet);
+        }
+        events.push(SpallEvent { trigger, kill });
+    }
+
+    let facets = 8 * layers as i64;
+    let count = cx.int("spalls.count", r.count.unwrap_or(6), 1, facets)?;
+    let target_fraction = cx.in_range(
+        "spalls.target_fraction",
+        r.target_fraction.unwrap_or(0.5),
+        Range::open(0.0, 1.0),
+        "fraction between the stage-1 and stage-2 bounds",
+    )?;
+    let trigger = match r.trigger.unwrap_or(RawTrigger::Depth) {
+        RawTrigger::Depth => PlanTrigger::Depth,
+        RawTrigger::Time => PlanTrigger::Time,
+    };
+    let iterate = cx.int("spalls.iterate", r.iterate.unwrap_or(0), 0, 20)?;
+    let tolerance = match r.tolerance {
+        Some(t) => {
+            let t = cx.positive("spalls.tolerance", t, "m")?;
+            if t >= depth_max {
+                return Err(cx.invalid(
+                    "spalls.tolerance",
+                    fmt_num(t),
+                    format!(
+                        "must be < layers * layer_thickness = {} m",
+                        fmt_num(depth_max)
+                    ),
+                ));
+            }
+            if iterate == 0 {
+                warnings.push("spalls.tolerance has no effect with spalls.iterate = 0".to_string());
+            }
+            t
+        }
+        None => 0.1 * ps.layer_thickness_m,
+    };
+    Ok((
+        events,
+        PlanSpec {
+            count,
+            target_fraction,
+            trigger,
+            iterate,
+            tolerance_m: tolerance,
+        },
+    ))
+}
+
+fn solver(
+    r: Option<&RawSolver>,
+    end: f64,
+    end_key: &str,
+    cx: &Ctx<'_>,
+    warnings: &mut Vec<String>,
+) -> Res<SolverSpec> {
+    let empty = RawSolver {
+        time_step_safety: None,
+        hourglass: None,
+        bulk_viscosity: None,
+        contact_penalty: None,
+        sample_interval: None,
+        threads: None,
+        time_step: None,
+    };
+    let r = r.unwrap_or(&empty);
+    let safety = cx.in_range(
+        "solver.time_step_safety",
+        r.time_step_safety.unwrap_or(0.9),
+        Range::open_closed(0.0, 1.0),
+        "fraction of the stable step",
+    )?;
+    let hg = cx.in_range(
+        "solver.hourglass",
+        r.hourglass.unwrap_or(0.1),
+        Range::closed(0.0, 0.3),
+        "viscous hourglass coefficient",
+    )?;
+    if hg > 0.15 {
+        warnings.push(format!(
+            "solver.hourglass = {}: above 0.15 hourglass control stiffens the crushing response",
+            fmt_num(hg)
+        ));
+    }
+    let bulk = match &r.bulk_viscosity {
+        Some(b) => {
+            let v = cx.fixed::<2>("solver.bulk_viscosity", b, "[quadratic, linear]")?;
+            cx.non_negative("solver.bulk_viscosity[0]", v[0], "-")?;
+            cx.non_negative("solver.bulk_viscosity[1]", v[1], "-")?;
+            v
+        }
+        None => [1.5, 0.06],
+    };
+    let penalty = cx.positive(
+        "solver.contact_penalty",
+        r.contact_penalty.unwrap_or(0.1),
+        "penalty scale factor",
+    )?;
+    let sample = match r.sample_interval {
+        Some(s) => {
+            let s = cx.positive("solver.sample_interval", s, "s")?;
+            if s > end {
+                return Err(cx.invalid(
+                    "solver.sample_interval",
+                    fmt_num(s),
+                    format!(
+                        "must be <= the run's end time {} s ({end_key})",
+                        fmt_num(end)
+                    ),
+                ));
+            }
+            if end / s > MAX_SAMPLES {
+                return Err(cx.invalid(
+                    "solver.sample_interval",
+                    fmt_num(s),
+                    format!(
+                        "too many samples ({}; limit {}): set sample_interval >= {} s",
+                        fmt_num((end / s).round()),
+                        fmt_num(MAX_SAMPLES),
+                        fmt_num(end / MAX_SAMPLES)
+                    ),
+                ));
+            }
+            s
+        }
+        None => end / 2000.0,
+    };
+    let threads = match r.threads {
+        Some(t) => Some(cx.int("solver.threads", t, 1, 1024)?),
+        None => None,
+    };
+    let time_step = match r.time_step {
+        Some(dt) => {
+            let dt = cx.positive("solver.time_step", dt, "s")?;
+            if dt >= end {
+                return Err(cx.invalid(
+                    "solver.time_step",
+                    fmt_num(dt),
+                    format!(
+                        "must be < the run's end time {} s ({end_key})",
+                        fmt_num(end)
+                    ),
+                ));
+            }
+            if end / dt > MAX_FIXED_STEPS {
+                return Err(cx.invalid(
+                    "solver.time_step",
+                    fmt_num(dt),
+                    format!(
+                        "would take {} steps (limit {}): use a larger step or leave it out",
+                        fmt_num((end / dt).round()),
+                        fmt_num(MAX_FIXED_STEPS)
+                    ),
+                ));
+            }
+            Some(dt)
+        }
+        None => None,
+    };
+    Ok(SolverSpec {
+        time_step_safety: safety,
+        hourglass: hg,
+        bulk_viscosity: bulk,
+        contact_penalty: penalty,
+        sample_interval_s: sample,
+        threads,
+        time_step_s: time_step,
+    })
+}
+
+fn output(
+    r: Option<&RawOutput>,
+    kind: &RunKind,
+    end: f64,
+    end_key: &str,
+    cx: &Ctx<'_>,
+) -> Res<OutputSpec> {
+    let times = r.and_then(|o| o.pressure_map_times.as_ref());
+    let pressure_map_times_s = match times {
+        Some(ts) => cx.times_within("output.pressure_map_times", ts, end, end_key)?,
+        None => match kind {
+            RunKind::Indentation(i) => i.image_times_s.clone(),
+            RunKind::Impact(_) => Vec::new(),
+        },
+    };
+    Ok(OutputSpec {
+        pressure_map_times_s,
+        plots: r.and_then(|o| o.plots).unwrap_or(true),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64, rel: f64) -> bool {
+        (a - b).abs() <= rel * b.abs()
+    }
+
+    #[test]
+    fn default_ship_box_matches_its_displacement() {
+        let m = 4.0e6;
+        let [l, b, d] = default_ship_dimensions(m);
+        let t = d / 1.5;
+        let displaced = SHIP_BLOCK_COEFFICIENT * l * b * t * SEA_WATER_DENSITY_KG_M3;
+        assert!(
+            close(displaced, m, 1e-12),
+            "displaced {displaced} kg vs mass {m} kg"
+        );
+        assert!(close(l / b, 6.0, 1e-12), "L/B = {}", l / b);
+        // A 4000 t vessel: about 84 m long, 14 m beam.
+        assert!((80.0..90.0).contains(&l), "length {l} m");
+        assert!((13.0..15.0).contains(&b), "beam {b} m");
+    }
+
+    #[test]
+    fn inertia_formulas() {
+        // Cube of side 2, mass 12: I = 12/12 * (4 + 4) = 8.
+        let i = box_inertia(12.0, [2.0; 3]);
+        assert!(i.iter().all(|&x| close(x, 8.0, 1e-12)), "box {i:?}");
+        // Sphere of radius 1 (extent 2), mass 5: I = 2/5 m r^2 = 2.
+        let s = ellipsoid_inertia(5.0, [2.0; 3]);
+        assert!(s.iter().all(|&x| close(x, 2.0, 1e-12)), "sphere {s:?}");
+    }
+
+    #[test]
+    fn ice_sphere_has_bulk_ice_density() {
+        let m = 3.0e5;
+        let d = ice_sphere_diameter(m);
+        let volume = std::f64::consts::PI / 6.0 * d.powi(3);
+        assert!(
+            close(volume * BULK_ICE_DENSITY_KG_M3, m, 1e-12),
+            "d = {d} m"
+        );
+    }
+
+    #[test]
+    fn surface_distance_along_normals() {
+        let d = [4.0, 2.0, 6.0];
+        let e = surface_distance(IceShape::Ellipsoid, d, [1.0, 0.0, 0.0]);
+        assert!(close(e, 2.0, 1e-12), "ellipsoid x {e}");
+        let e = surface_distance(IceShape::Ellipsoid, d, [0.0, 0.0, -1.0]);
+        assert!(close(e, 3.0, 1e-12), "ellipsoid -z {e}");
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        // Box: the nearer face wins: y half-extent 1 at 45 deg in xy -> 1/h.
+        let b = surface_distance(IceShape::Box, d, [h, h, 0.0]);
+        assert!(close(b, 1.0 / h, 1e-12), "box diagonal {b}");
+        // Ellipsoid point along the diagonal satisfies the surface equation.
+        let t = surface_distance(IceShape::Ellipsoid, d, [h, 0.0, h]);
+        let f = (t * h / 2.0).powi(2) + (t * h / 3.0).powi(2);
+        assert!(close(f, 1.0, 1e-12), "ellipsoid equation {f}");
+    }
+}

@@ -1,0 +1,1196 @@
+//! Scenario parsing and validation: the bundled scenarios, the interface examples, one
+//! test per error class (each asserting the key path and line are named), defaults, and
+//! a property test that no input makes the parser panic.
+
+use std::path::Path;
+
+use icecrush::scenario::{
+    self, ErrorKind, FacetRef, FacetSet, FacetShape, IceShape, PlanTrigger, PlateSpec, RunKind,
+    Scenario, ScenarioError, SpallTrigger,
+};
+use proptest::prelude::*;
+
+/// The interface.md example with only its mandatory keys: an indentation test.
+const MINIMAL_INDENTATION: &str = r#"name = "minimal"
+
+[process_surface]
+shape = "pyramid"
+base = 1.47
+slope_deg = 8.0
+layers = 6
+layer_thickness = 0.04
+facet = "flat"
+
+[ice_material]
+density = 900.0
+youngs_modulus = 9.0e9
+damping = 0.1
+m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
+m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
+
+[plate]
+kind = "elastic"
+
+[indentation]
+rate = 0.1
+duration = 1.0
+"#;
+
+/// The interface.md impact example, with its spalls block.
+const INTERFACE_IMPACT: &str = r#"name = "impact"
+
+[process_surface]
+shape = "pyramid"
+base = 1.47
+slope_deg = 8.0
+layers = 6
+layer_thickness = 0.04
+facet = "flat"
+element_size = 0.03
+elements_per_layer = 2
+
+[ice_material]
+density = 900.0
+youngs_modulus = 9.0e9
+damping = 0.1
+m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
+m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
+
+[plate]
+kind = "elastic"
+
+[ship]
+mass = 7.1e6
+velocity = [3.0, 0.0, 0.0]
+added_mass = 0.05
+[ice]
+mass = 3.0e5
+velocity = [0.0, 0.0, 0.0]
+added_mass = 0.6
+[impact]
+normal = [-1.0, 0.0, 0.0]
+
+[spalls]
+events = [
+  { time = 0.20, kill = [ { set = "M1", layer = 1, quadrant = 0 }, { set = "M1", layer = 1, quadrant = 1 } ] },
+  { depth = 0.05, kill = [ { set = "M2", layer = 1, quadrant = 2 } ] },
+]
+count = 6
+target_fraction = 0.5
+"#;
+
+fn ok(text: &str) -> Scenario {
+    match scenario::parse(text, "test.toml") {
+        Ok(s) => s,
+        Err(e) => panic!("expected a valid scenario, got: {e}"),
+    }
+}
+
+fn err(text: &str) -> ScenarioError {
+    match scenario::parse(text, "test.toml") {
+        Ok(s) => panic!("expected an error, got a valid scenario {:?}", s.name),
+        Err(e) => e,
+    }
+}
+
+/// Replace exactly one occurrence of `from` in `text`.
+fn edit(text: &str, from: &str, to: &str) -> String {
+    assert_eq!(
+        text.matches(from).count(),
+        1,
+        "test setup: `{from}` must occur exactly once"
+    );
+    text.replacen(from, to, 1)
+}
+
+/// 1-based line of the first occurrence of `needle`.
+fn line_of(text: &str, needle: &str) -> usize {
+    let at = text.find(needle).expect("test setup: needle in text");
+    text[..at].matches('\n').count() + 1
+}
+
+/// The error names `key`, has class `kind`, sits on `line`, and prints as one line
+/// containing the key and `fragment`.
+#[track_caller]
+fn assert_error(
+    e: &ScenarioError,
+    key: &str,
+    kind: ErrorKind,
+    line: Option<usize>,
+    fragment: &str,
+) {
+    let shown = e.to_string();
+    assert_eq!(e.key, key, "key of: {shown}");
+    assert_eq!(e.kind, kind, "kind of: {shown}");
+    assert_eq!(e.line, line, "line of: {shown}");
+    assert!(!shown.contains('\n'), "one line: {shown:?}");
+    assert!(shown.starts_with("test.toml"), "names the source: {shown}");
+    assert!(shown.contains(key), "names the key `{key}`: {shown}");
+    assert!(shown.contains(fragment), "says `{fragment}`: {shown}");
+}
+
+// ---------------------------------------------------------------- valid files
+
+#[test]
+fn bundled_pyramid_indentation_is_the_papers_test() {
+    let s = scenario::load(Path::new("scenarios/pyramid_indentation.toml"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.kind_name(), "indentation");
+    let ps = &s.process_surface;
+    assert_eq!((ps.layers, ps.elements_per_layer), (6, 2));
+    assert_eq!(ps.facet, FacetShape::Flat);
+    let apex = ps.apex_height_m();
+    assert!(
+        (apex - 0.1033).abs() < 5e-4,
+        "apex height {apex} m vs about 0.103 m"
+    );
+    let RunKind::Indentation(ind) = &s.kind else {
+        panic!("indentation expected")
+    };
+    assert_eq!((ind.rate_m_s, ind.duration_s), (0.1, 1.0));
+    assert_eq!(ind.image_times_s.len(), 10);
+    let times: Vec<f64> = s
+        .spalls
+        .iter()
+        .map(|e| match e.trigger {
+            SpallTrigger::Time(t) => t,
+            SpallTrigger::Depth(d) => panic!("time trigger expected, got depth {d}"),
+        })
+        .collect();
+    assert_eq!(times, vec![0.20, 0.30, 0.45, 0.62, 0.80, 0.95]);
+    let f = |set, layer, quadrant| FacetRef {
+        set,
+        layer,
+        quadrant,
+    };
+    assert_eq!(
+        s.spalls[0].kill,
+        vec![f(FacetSet::M1, 1, 0), f(FacetSet::M1, 1, 1)]
+    );
+    assert_eq!(
+        s.spalls[5].kill,
+        vec![f(FacetSet::M1, 2, 2), f(FacetSet::M2, 1, 2)]
+    );
+    assert_eq!(s.spalls[5].kill[1].to_string(), "M2 L1 Q2");
+    match &s.plate {
+        PlateSpec::Elastic(p) => {
+            assert_eq!(p.size_m, [3.2, 3.2]);
+            assert_eq!(
+                (p.thickness_m, p.density_kg_m3, p.poisson),
+                (0.6, 2000.0, 0.3)
+            );
+            // Default mesh: about the facet element size, 3.2 / 0.03 = 106.7 -> 107.
+            assert_eq!(p.elements, [107, 107]);
+        }
+        other => panic!("elastic plate expected, got {other:?}"),
+    }
+    assert!(s.warnings.is_empty(), "warnings: {:?}", s.warnings);
+    assert_eq!(
+        s.source.as_deref(),
+        Some(Path::new("scenarios/pyramid_indentation.toml"))
+    );
+}
+
+#[test]
+fn bundled_ship_is_a_head_on_impact_plan() {
+    let s = scenario::load(Path::new("scenarios/ship.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let RunKind::Impact(imp) = &s.kind else {
+        panic!("impact expected")
+    };
+    assert_eq!(imp.normal, [-1.0, 0.0, 0.0]);
+    let closing = imp.closing_speed_m_s();
+    assert!(
+        (closing - 2.5).abs() < 1e-12,
+        "closing speed {closing} m/s vs 2.5"
+    );
+    assert!(matches!(s.plate, PlateSpec::Rigid(_)));
+    assert_eq!(
+        s.plate.size_m(),
+        [1.5, 1.5],
+        "rigid plate defaults to the base"
+    );
+    assert_eq!((s.plan.count, s.plan.target_fraction), (6, 0.5));
+    assert_eq!(s.plan.trigger, PlanTrigger::Depth);
+    assert!(s.spalls.is_empty());
+    // Default ice: a sphere of 900 kg/m3, site on its surface along the normal.
+    let d = imp.ice.dimensions_m[0];
+    let expected_d = (6.0 * 3.0e5 / (std::f64::consts::PI * 900.0)).cbrt();
+    assert!(
+        (d - expected_d).abs() < 1e-9,
+        "ice diameter {d} m vs {expected_d} m"
+    );
+    assert!(
+        (imp.site_m[0] + d / 2.0).abs() < 1e-9 && imp.site_m[1] == 0.0 && imp.site_m[2] == 0.0,
+        "site {:?} vs [-{}, 0, 0]",
+        imp.site_m,
+        d / 2.0
+    );
+    assert!(!imp.site_given);
+    assert_eq!(imp.ice.shape, IceShape::Ellipsoid);
+    // Default sample interval: max_duration / 2000.
+    assert!((s.solver.sample_interval_s - 1e-3).abs() < 1e-15);
+}
+
+#[test]
+fn interface_minimal_indentation_is_valid_with_defaults() {
+    let s = ok(MINIMAL_INDENTATION);
+    assert_eq!(s.process_surface.element_size_m, 0.03);
+    assert_eq!(s.process_surface.elements_per_layer, 2);
+    assert_eq!(s.solver.time_step_safety, 0.9);
+    assert_eq!(s.solver.hourglass, 0.1);
+    assert_eq!(s.solver.bulk_viscosity, [1.5, 0.06]);
+    assert_eq!(s.solver.contact_penalty, 0.1);
+    assert!((s.solver.sample_interval_s - 1.0 / 2000.0).abs() < 1e-15);
+    assert_eq!(s.ice_material.tension_cutoff_pa, 0.0);
+    assert_eq!(s.ice_material.facet_density_kg_m3(), 900.0);
+    assert_eq!(s.plan.count, 6);
+    assert_eq!(s.plan.iterate, 0);
+    assert!(
+        (s.plan.tolerance_m - 0.004).abs() < 1e-15,
+        "tolerance {}",
+        s.plan.tolerance_m
+    );
+    assert!(s.output.plots);
+    let RunKind::Indentation(i) = &s.kind else {
+        panic!("indentation")
+    };
+    assert_eq!(i.image_times_s, scenario::PAPER_IMAGE_TIMES_S.to_vec());
+    assert_eq!(s.output.pressure_map_times_s, i.image_times_s);
+}
+
+#[test]
+fn image_times_scale_with_the_duration() {
+    let s = ok(&edit(
+        MINIMAL_INDENTATION,
+        "duration = 1.0",
+        "duration = 2.0",
+    ));
+    let RunKind::Indentation(i) = &s.kind else {
+        panic!("indentation")
+    };
+    for (got, paper) in i.image_times_s.iter().zip(scenario::PAPER_IMAGE_TIMES_S) {
+        assert!(
+            (got - 2.0 * paper).abs() < 1e-12,
+            "{got} s vs {} s",
+            2.0 * paper
+        );
+    }
+    assert!((s.solver.sample_interval_s - 1e-3).abs() < 1e-15);
+}
+
+#[test]
+fn interface_impact_example_is_valid() {
+    let s = ok(INTERFACE_IMPACT);
+    assert_eq!(s.kind_name(), "impact");
+    assert_eq!(s.spalls.len(), 2);
+    assert_eq!(s.spalls[1].trigger, SpallTrigger::Depth(0.05));
+    let RunKind::Impact(imp) = &s.kind else {
+        panic!("impact")
+    };
+    assert_eq!(imp.max_duration_s, 2.0);
+    assert_eq!(imp.friction, 0.0);
+    assert!(imp.ship.position_m.is_none());
+    // Default ship inertia is a solid box of the default dimensions.
+    let expected = scenario::box_inertia(7.1e6, scenario::default_ship_dimensions(7.1e6));
+    assert_eq!(imp.ship.inertia_kg_m2, expected);
+}
+
+#[test]
+fn normal_is_normalised_and_optional_keys_are_read() {
+    let text = edit(
+        INTERFACE_IMPACT,
+        "normal = [-1.0, 0.0, 0.0]",
+        "normal = [-3.0, 0.0, 4.0]\nsite = [-4.0, 0.0, 0.0]\nmax_duration = 1.5\nfriction = 0.1",
+    );
+    let text = edit(
+        &text,
+        "velocity = [3.0, 0.0, 0.0]",
+        "velocity = [3.0, 0.0, -1.0]",
+    );
+    let s = ok(&text);
+    let RunKind::Impact(imp) = &s.kind else {
+        panic!("impact")
+    };
+    let n = imp.normal;
+    assert!(
+        (n[0] + 0.6).abs() < 1e-15 && n[1] == 0.0 && (n[2] - 0.8).abs() < 1e-15,
+        "normal {n:?} vs [-0.6, 0, 0.8]"
+    );
+    assert!(imp.site_given && imp.site_m == [-4.0, 0.0, 0.0]);
+    assert_eq!((imp.max_duration_s, imp.friction), (1.5, 0.1));
+    // closing = -(v . n) = -(3 * -0.6 + -1 * 0.8) = 2.6
+    assert!((imp.closing_speed_m_s() - 2.6).abs() < 1e-12);
+}
+
+#[test]
+fn curved_facets_default_their_valley_depth() {
+    let s = ok(&edit(
+        MINIMAL_INDENTATION,
+        "facet = \"flat\"",
+        "facet = \"curved\"",
+    ));
+    assert_eq!(
+        s.process_surface.facet,
+        FacetShape::Curved {
+            depth_m: 0.25 * 0.04
+        }
+    );
+}
+
+// ---------------------------------------------------------------- TOML-level errors
+
+#[test]
+fn toml_syntax_error_gives_the_line() {
+    let text = edit(MINIMAL_INDENTATION, "[plate]", "[plate");
+    let e = err(&text);
+    assert_error(
+        &e,
+        "",
+        ErrorKind::Syntax,
+        Some(line_of(&text, "[plate")),
+        "TOML syntax",
+    );
+}
+
+#[test]
+fn unknown_key_is_named() {
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "damping = 0.1",
+        "damping = 0.1\ndampening = 0.2",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "ice_material.dampening",
+        ErrorKind::UnknownKey,
+        Some(line_of(&text, "dampening")),
+        "unknown key",
+    );
+}
+
+#[test]
+fn unknown_table_and_nested_unknown_keys_are_named() {
+    let e = err(&format!("{MINIMAL_INDENTATION}\n[solverr]\nthreads = 2\n"));
+    assert_eq!(e.key, "solverr", "{e}");
+    assert_eq!(e.kind, ErrorKind::UnknownKey, "{e}");
+
+    let text = edit(
+        INTERFACE_IMPACT,
+        "{ set = \"M2\", layer = 1, quadrant = 2 }",
+        "{ set = \"M2\", layer = 1, quadrant = 2, angle = 3 }",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "spalls.events[1].kill[0].angle",
+        ErrorKind::UnknownKey,
+        Some(line_of(&text, "angle")),
+        "unknown key",
+    );
+}
+
+#[test]
+fn missing_required_key_is_named() {
+    let text = edit(MINIMAL_INDENTATION, "base = 1.47\n", "");
+    let e = err(&text);
+    assert_error(
+        &e,
+        "process_surface.base",
+        ErrorKind::MissingKey,
+        Some(line_of(&text, "[process_surface]")),
+        "missing required key",
+    );
+    let e = err(&edit(MINIMAL_INDENTATION, "name = \"minimal\"\n", ""));
+    assert_eq!(
+        (e.key.as_str(), e.kind),
+        ("name", ErrorKind::MissingKey),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_required_table_is_named() {
+    let text = edit(MINIMAL_INDENTATION, "[plate]\nkind = \"elastic\"\n", "");
+    let e = err(&text);
+    assert_eq!(
+        (e.key.as_str(), e.kind),
+        ("plate", ErrorKind::MissingKey),
+        "{e}"
+    );
+    assert!(e.to_string().contains("[plate]"), "{e}");
+}
+
+#[test]
+fn wrong_type_is_named() {
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "density = 900.0",
+        "density = \"heavy\"",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "ice_material.density",
+        ErrorKind::WrongType,
+        Some(line_of(&text, "\"heavy\"")),
+        "expected a number",
+    );
+    let text = edit(MINIMAL_INDENTATION, "layers = 6", "layers = 6.5");
+    let e = err(&text);
+    assert_error(
+        &e,
+        "process_surface.layers",
+        ErrorKind::WrongType,
+        Some(line_of(&text, "6.5")),
+        "expected an integer",
+    );
+    let text = edit(MINIMAL_INDENTATION, "facet = \"flat\"", "facet = \"wavy\"");
+    let e = err(&text);
+    assert_error(
+        &e,
+        "process_surface.facet",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "wavy")),
+        "`flat`",
+    );
+    let text = edit(MINIMAL_INDENTATION, "[0.5, 10.0e6]", "[0.5, \"x\"]");
+    let e = err(&text);
+    assert_eq!(e.key, "ice_material.m2_curve[2][1]", "{e}");
+}
+
+// ---------------------------------------------------------------- non-physical values
+
+#[test]
+fn negative_density_message_has_the_documented_form() {
+    let text = edit(MINIMAL_INDENTATION, "density = 900.0", "density = -900.0");
+    let e = err(&text);
+    let line = line_of(&text, "-900");
+    assert_eq!(
+        e.to_string(),
+        format!("test.toml line {line}: ice_material.density = -900: must be > 0 (kg/m3)")
+    );
+}
+
+#[test]
+fn out_of_range_values_are_named() {
+    let cases: [(&str, &str, &str, &str); 10] = [
+        (
+            "slope_deg = 8.0",
+            "slope_deg = 45.0",
+            "process_surface.slope_deg",
+            "(0, 45)",
+        ),
+        ("layers = 6", "layers = 0", "process_surface.layers", ">= 1"),
+        (
+            "layer_thickness = 0.04",
+            "layer_thickness = 0.0",
+            "process_surface.layer_thickness",
+            "> 0",
+        ),
+        (
+            "damping = 0.1",
+            "damping = 1.5",
+            "ice_material.damping",
+            "[0, 1]",
+        ),
+        (
+            "youngs_modulus = 9.0e9",
+            "youngs_modulus = nan",
+            "ice_material.youngs_modulus",
+            "finite",
+        ),
+        (
+            "kind = \"elastic\"",
+            "kind = \"elastic\"\npoisson = 0.5",
+            "plate.poisson",
+            "[0, 0.5)",
+        ),
+        (
+            "kind = \"elastic\"",
+            "kind = \"elastic\"\nthickness = -0.6",
+            "plate.thickness",
+            "> 0",
+        ),
+        ("rate = 0.1", "rate = -0.1", "indentation.rate", "> 0 (m/s)"),
+        (
+            "duration = 1.0",
+            "duration = inf",
+            "indentation.duration",
+            "finite",
+        ),
+        (
+            "density = 900.0",
+            "density = 900.0\ntension_cutoff = -1.0",
+            "ice_material.tension_cutoff",
+            ">= 0",
+        ),
+    ];
+    for (from, to, key, fragment) in cases {
+        let text = edit(MINIMAL_INDENTATION, from, to);
+        let e = err(&text);
+        let value_line = to.lines().last().expect("non-empty");
+        assert_error(
+            &e,
+            key,
+            ErrorKind::InvalidValue,
+            Some(line_of(&text, value_line)),
+            fragment,
+        );
+    }
+}
+
+#[test]
+fn solver_settings_are_checked_and_warned() {
+    let base = format!("{MINIMAL_INDENTATION}\n[solver]\n");
+    let s = ok(&format!("{base}hourglass = 0.2\n"));
+    assert!(
+        s.warnings.iter().any(|w| w.contains("solver.hourglass")),
+        "warning expected: {:?}",
+        s.warnings
+    );
+    let e = err(&format!("{base}hourglass = 0.31\n"));
+    assert_eq!(e.key, "solver.hourglass", "{e}");
+    let e = err(&format!("{base}time_step_safety = 0.0\n"));
+    assert_eq!(e.key, "solver.time_step_safety", "{e}");
+    let e = err(&format!("{base}bulk_viscosity = [1.5]\n"));
+    assert_eq!(e.key, "solver.bulk_viscosity", "{e}");
+    let e = err(&format!("{base}threads = 0\n"));
+    assert_eq!(e.key, "solver.threads", "{e}");
+    let e = err(&format!("{base}time_step = -1e-6\n"));
+    assert_eq!(e.key, "solver.time_step", "{e}");
+    let e = err(&format!("{base}sample_interval = 1e-9\n"));
+    assert!(
+        e.key == "solver.sample_interval" && e.message.contains("too many samples"),
+        "{e}"
+    );
+    let s = ok(&format!(
+        "{base}threads = 2\ntime_step = 2e-6\nsample_interval = 0.01\n"
+    ));
+    assert_eq!(
+        (
+            s.solver.threads,
+            s.solver.time_step_s,
+            s.solver.sample_interval_s
+        ),
+        (Some(2), Some(2e-6), 0.01)
+    );
+}
+
+#[test]
+fn travel_beyond_the_active_layers_is_rejected() {
+    let e = err(&edit(
+        MINIMAL_INDENTATION,
+        "duration = 1.0",
+        "duration = 2.5",
+    ));
+    assert_eq!(e.key, "indentation.duration", "{e}");
+    assert!(e.message.contains("rigid base"), "{e}");
+}
+
+#[test]
+fn plate_must_cover_the_base_and_rigid_plates_take_no_elastic_keys() {
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "kind = \"elastic\"",
+        "kind = \"elastic\"\nsize = [3.2, 1.0]",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "plate.size",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "size = ")),
+        "cover",
+    );
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "kind = \"elastic\"",
+        "kind = \"rigid\"\nthickness = 0.6",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "plate.thickness",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "thickness = 0.6")),
+        "elastic",
+    );
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "kind = \"elastic\"",
+        "kind = \"elastic\"\nelements = [80, 1]",
+    );
+    let e = err(&text);
+    assert_eq!(e.key, "plate.elements[1]", "{e}");
+    let s = ok(&edit(
+        MINIMAL_INDENTATION,
+        "kind = \"elastic\"",
+        "kind = \"elastic\"\nelements = [80, 80]",
+    ));
+    match s.plate {
+        PlateSpec::Elastic(p) => assert_eq!(p.elements, [80, 80]),
+        other => panic!("elastic expected: {other:?}"),
+    }
+}
+
+#[test]
+fn curvature_with_flat_facets_is_rejected() {
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "facet = \"flat\"",
+        "facet = \"flat\"\ncurvature = 0.01",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "process_surface.curvature",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "curvature")),
+        "curved",
+    );
+    let e = err(&edit(
+        MINIMAL_INDENTATION,
+        "facet = \"flat\"",
+        "facet = \"curved\"\ncurvature = 0.5",
+    ));
+    assert!(
+        e.key == "process_surface.curvature" && e.message.contains("apex"),
+        "{e}"
+    );
+}
+
+// ---------------------------------------------------------------- curves
+
+#[test]
+fn curve_errors_name_the_point() {
+    let m1 = "m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]";
+    let cases: [(&str, &str, &str); 7] = [
+        (
+            "m1_curve = [[0.01, 0.0], [0.5, 50.0e6]]",
+            "ice_material.m1_curve[0]",
+            "strain must be 0",
+        ),
+        (
+            "m1_curve = [[0.0, 0.0], [0.5, 25.0e6], [0.5, 50.0e6]]",
+            "ice_material.m1_curve[2]",
+            "increase strictly",
+        ),
+        (
+            "m1_curve = [[0.0, 0.0], [0.5, -25.0e6]]",
+            "ice_material.m1_curve[1]",
+            ">= 0",
+        ),
+        (
+            "m1_curve = [[0.0, 0.0], [0.5, 1.0, 2.0]]",
+            "ice_material.m1_curve[1]",
+            "expected 2 numbers",
+        ),
+        (
+            "m1_curve = [[0.0, 0.0]]",
+            "ice_material.m1_curve",
+            ">= 2 points",
+        ),
+        (
+            "m1_curve = [[0.0, 0.0], [1.5, 5.0e6]]",
+            "ice_material.m1_curve[1]",
+            "<= 1",
+        ),
+        (
+            "m1_curve = [[0.0, 0.0], [1.0, 0.0]]",
+            "ice_material.m1_curve",
+            "no load",
+        ),
+    ];
+    for (to, key, fragment) in cases {
+        let text = edit(MINIMAL_INDENTATION, m1, to);
+        let e = err(&text);
+        assert_error(
+            &e,
+            key,
+            ErrorKind::InvalidValue,
+            Some(line_of(&text, "m1_curve")),
+            fragment,
+        );
+    }
+}
+
+// ---------------------------------------------------------------- spalls
+
+#[test]
+fn spall_layer_quadrant_and_time_errors_are_named() {
+    let kill = "{ set = \"M2\", layer = 1, quadrant = 2 }";
+    let cases: [(&str, &str, &str, &str); 4] = [
+        (
+            kill,
+            "{ set = \"M2\", layer = 7, quadrant = 2 }",
+            "spalls.events[1].kill[0].layer",
+            "<= 6",
+        ),
+        (
+            kill,
+            "{ set = \"M2\", layer = 0, quadrant = 2 }",
+            "spalls.events[1].kill[0].layer",
+            ">= 1",
+        ),
+        (
+            kill,
+            "{ set = \"M2\", layer = 1, quadrant = 4 }",
+            "spalls.events[1].kill[0].quadrant",
+            "<= 3",
+        ),
+        (
+            "time = 0.20",
+            "time = 2.5",
+            "spalls.events[0].time",
+            "impact.max_duration",
+        ),
+    ];
+    for (from, to, key, fragment) in cases {
+        let text = edit(INTERFACE_IMPACT, from, to);
+        let e = err(&text);
+        assert_error(
+            &e,
+            key,
+            ErrorKind::InvalidValue,
+            Some(line_of(&text, to)),
+            fragment,
+        );
+    }
+    let e = err(&edit(INTERFACE_IMPACT, "depth = 0.05", "depth = 0.24"));
+    assert!(
+        e.key == "spalls.events[1].depth" && e.message.contains("[0, 0.24)"),
+        "{e}"
+    );
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "{ set = \"M2\", layer = 1, quadrant = 2 }",
+        "{ set = \"M2\", layer = 1, quadrant = 2, angle = 3 }",
+    ));
+    assert_eq!(e.kind, ErrorKind::UnknownKey, "{e}");
+    let e = err(&edit(INTERFACE_IMPACT, "set = \"M2\"", "set = \"M3\""));
+    assert!(
+        e.key == "spalls.events[1].kill[0].set" && e.message.contains("M1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn spall_time_beyond_an_indentation_names_the_duration() {
+    let text = format!(
+        "{MINIMAL_INDENTATION}\n[spalls]\nevents = [ {{ time = 1.2, kill = [ {{ set = \"M1\", layer = 1, quadrant = 0 }} ] }} ]\n"
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "spalls.events[0].time",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "time = 1.2")),
+        "indentation.duration",
+    );
+}
+
+#[test]
+fn spall_trigger_and_kill_list_errors() {
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "{ depth = 0.05,",
+        "{ time = 0.3, depth = 0.05,",
+    ));
+    assert_eq!(
+        (e.key.as_str(), e.kind),
+        ("spalls.events[1]", ErrorKind::InvalidValue),
+        "{e}"
+    );
+    let e = err(&edit(INTERFACE_IMPACT, "{ depth = 0.05,", "{"));
+    assert_eq!(
+        (e.key.as_str(), e.kind),
+        ("spalls.events[1]", ErrorKind::MissingKey),
+        "{e}"
+    );
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "kill = [ { set = \"M2\", layer = 1, quadrant = 2 } ]",
+        "kill = []",
+    ));
+    assert_eq!(e.key, "spalls.events[1].kill", "{e}");
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "{ set = \"M2\", layer = 1, quadrant = 2 }",
+        "{ set = \"M1\", layer = 1, quadrant = 1 }",
+    ));
+    assert!(
+        e.key == "spalls.events[1].kill[0]" && e.message.contains("events[0]"),
+        "duplicate facet: {e}"
+    );
+}
+
+#[test]
+fn plan_settings_are_checked() {
+    let e = err(&edit(INTERFACE_IMPACT, "count = 6", "count = 0"));
+    assert_eq!(e.key, "spalls.count", "{e}");
+    let e = err(&edit(INTERFACE_IMPACT, "count = 6", "count = 49"));
+    assert!(
+        e.key == "spalls.count" && e.message.contains("<= 48"),
+        "{e}"
+    );
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "target_fraction = 0.5",
+        "target_fraction = 1.0",
+    ));
+    assert_eq!(e.key, "spalls.target_fraction", "{e}");
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "target_fraction = 0.5",
+        "target_fraction = 0.5\niterate = -1",
+    ));
+    assert_eq!(e.key, "spalls.iterate", "{e}");
+    let s = ok(&edit(
+        INTERFACE_IMPACT,
+        "target_fraction = 0.5",
+        "target_fraction = 0.4\ntrigger = \"time\"\niterate = 2\ntolerance = 0.002",
+    ));
+    assert_eq!(
+        (
+            s.plan.target_fraction,
+            s.plan.trigger,
+            s.plan.iterate,
+            s.plan.tolerance_m
+        ),
+        (0.4, PlanTrigger::Time, 2, 0.002)
+    );
+}
+
+// ---------------------------------------------------------------- impact
+
+#[test]
+fn zero_normal_is_rejected() {
+    let text = edit(
+        INTERFACE_IMPACT,
+        "normal = [-1.0, 0.0, 0.0]",
+        "normal = [0.0, 0.0, 0.0]",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "impact.normal",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "normal =")),
+        "zero-length",
+    );
+}
+
+#[test]
+fn bodies_that_never_meet_are_rejected() {
+    // The ship moves away from the ice face (same direction as the outward normal).
+    let text = edit(
+        INTERFACE_IMPACT,
+        "velocity = [3.0, 0.0, 0.0]",
+        "velocity = [-3.0, 0.0, 0.0]",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "impact.normal",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "normal =")),
+        "bodies never meet",
+    );
+    // Ice faster than the ship in the same direction: no approach either.
+    let text = edit(
+        INTERFACE_IMPACT,
+        "velocity = [0.0, 0.0, 0.0]",
+        "velocity = [3.5, 0.0, 0.0]",
+    );
+    let e = err(&text);
+    assert!(
+        e.message.contains("bodies never meet") && e.message.contains("-0.5"),
+        "{e}"
+    );
+}
+
+#[test]
+fn impact_vectors_and_bodies_are_checked() {
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "velocity = [3.0, 0.0, 0.0]",
+        "velocity = [3.0, 0.0]",
+    ));
+    assert!(
+        e.key == "ship.velocity" && e.message.contains("expected 3 numbers"),
+        "{e}"
+    );
+    let e = err(&edit(INTERFACE_IMPACT, "mass = 7.1e6", "mass = 0.0"));
+    assert_eq!(e.key, "ship.mass", "{e}");
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "added_mass = 0.6",
+        "added_mass = -0.1",
+    ));
+    assert_eq!(e.key, "ice.added_mass", "{e}");
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "added_mass = 0.05",
+        "added_mass = 0.05\ninertia = [1.0, 1.0, 3.0]",
+    ));
+    assert!(
+        e.key == "ship.inertia" && e.message.contains("triangle"),
+        "{e}"
+    );
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "added_mass = 0.6",
+        "added_mass = 0.6\ndimensions = [1.0, 8.0, 8.0]",
+    ));
+    assert!(
+        e.key == "process_surface.base" && e.message.contains("fit"),
+        "{e}"
+    );
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "added_mass = 0.6",
+        "added_mass = 0.6\nshape = \"cube\"",
+    ));
+    assert_eq!(e.key, "ice.shape", "{e}");
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "normal = [-1.0, 0.0, 0.0]",
+        "normal = [-1.0, 0.0, 0.0]\nsite = [-40.0, 0.0, 0.0]",
+    ));
+    assert_eq!(e.key, "impact.site", "{e}");
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "normal = [-1.0, 0.0, 0.0]",
+        "normal = [-1.0, 0.0, 0.0]\nfriction = 2.0",
+    ));
+    assert_eq!(e.key, "impact.friction", "{e}");
+    let e = err(&edit(
+        INTERFACE_IMPACT,
+        "added_mass = 0.05",
+        "added_mass = 0.05\nposition = [10.0, 0.0, 0.0]",
+    ));
+    assert!(
+        e.key == "ship.position" && e.message.contains("outside"),
+        "{e}"
+    );
+    let s = ok(&edit(
+        INTERFACE_IMPACT,
+        "added_mass = 0.05",
+        "added_mass = 0.05\nposition = [-60.0, 0.0, 0.0]\norientation_deg = [0.0, 0.0, 5.0]",
+    ));
+    let RunKind::Impact(imp) = &s.kind else {
+        panic!("impact")
+    };
+    assert_eq!(imp.ship.position_m, Some([-60.0, 0.0, 0.0]));
+    assert_eq!(imp.ship.orientation_deg, [0.0, 0.0, 5.0]);
+}
+
+#[test]
+fn box_ice_site_sits_on_its_face() {
+    let s = ok(&edit(
+        INTERFACE_IMPACT,
+        "added_mass = 0.6",
+        "added_mass = 0.6\nshape = \"box\"\ndimensions = [10.0, 6.0, 4.0]\nposition = [1.0, 2.0, 3.0]",
+    ));
+    let RunKind::Impact(imp) = &s.kind else {
+        panic!("impact")
+    };
+    assert_eq!(
+        imp.site_m,
+        [-4.0, 2.0, 3.0],
+        "centre x 1 minus half-length 5"
+    );
+    let expected = scenario::box_inertia(3.0e5, [10.0, 6.0, 4.0]);
+    assert_eq!(imp.ice.inertia_kg_m2, expected);
+}
+
+// ---------------------------------------------------------------- mesh
+
+#[test]
+fn mesh_too_coarse_says_what_to_change() {
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "facet = \"flat\"",
+        "facet = \"flat\"\nelement_size = 0.4",
+    );
+    let e = err(&text);
+    assert_error(
+        &e,
+        "process_surface.element_size",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "element_size")),
+        "mesh too coarse",
+    );
+    assert!(e.message.contains("<= base/4 = 0.3675"), "{e}");
+}
+
+#[test]
+fn mesh_too_fine_is_refused_before_any_allocation() {
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "facet = \"flat\"",
+        "facet = \"flat\"\nelement_size = 0.001",
+    );
+    let e = err(&text);
+    assert!(
+        e.key == "process_surface.element_size" && e.message.contains("mesh too fine"),
+        "{e}"
+    );
+}
+
+// ---------------------------------------------------------------- run kinds
+
+#[test]
+fn both_run_kinds_are_rejected() {
+    let text = format!("{INTERFACE_IMPACT}\n[indentation]\nrate = 0.1\nduration = 1.0\n");
+    let e = err(&text);
+    assert_error(
+        &e,
+        "indentation",
+        ErrorKind::InvalidValue,
+        Some(line_of(&text, "[indentation]")),
+        "exactly one run kind",
+    );
+}
+
+#[test]
+fn no_run_kind_is_rejected() {
+    let text = edit(
+        MINIMAL_INDENTATION,
+        "[indentation]\nrate = 0.1\nduration = 1.0\n",
+        "",
+    );
+    let e = err(&text);
+    assert_error(&e, "indentation", ErrorKind::MissingKey, None, "[ship]");
+}
+
+#[test]
+fn partial_impact_names_the_missing_table() {
+    let text = edit(
+        INTERFACE_IMPACT,
+        "[ice]\nmass = 3.0e5\nvelocity = [0.0, 0.0, 0.0]\nadded_mass = 0.6\n",
+        "",
+    );
+    let e = err(&text);
+    assert_eq!(
+        (e.key.as_str(), e.kind),
+        ("ice", ErrorKind::MissingKey),
+        "{e}"
+    );
+}
+
+#[test]
+fn unreadable_file_is_an_io_error() {
+    let e = scenario::load(Path::new("scenarios/does-not-exist.toml")).expect_err("no such file");
+    assert_eq!(e.kind, ErrorKind::Io);
+    assert!(
+        e.to_string()
+            .starts_with("scenarios/does-not-exist.toml: cannot read"),
+        "{e}"
+    );
+}
+
+// ---------------------------------------------------------------- no panics
+
+fn bundled() -> Vec<String> {
+    let mut out = vec![
+        MINIMAL_INDENTATION.to_string(),
+        INTERFACE_IMPACT.to_string(),
+    ];
+    for f in ["scenarios/pyramid_indentation.toml", "scenarios/ship.toml"] {
+        out.push(std::fs::read_to_string(f).expect("bundled scenario"));
+    }
+    out
+}
+
+/// Parse, and check that an error is one line naming the source.
+fn no_panic(text: &str) {
+    if let Err(e) = scenario::parse(text, "fuzz.toml") {
+        let s = e.to_string();
+        assert!(!s.contains('\n'), "multi-line error: {s:?}");
+        assert!(s.starts_with("fuzz.toml"), "{s}");
+    }
+}
+
+/// Clamp a byte index down to a char boundary.
+fn boundary(s: &str, mut i: usize) -> usize {
+    i = i.min(s.len());
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+const NUMBERS: [&str; 14] = [
+    "0",
+    "-1",
+    "1e308",
+    "-1e308",
+    "nan",
+    "inf",
+    "-inf",
+    "1e-300",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "0.0",
+    "\"x\"",
+    "[]",
+    "{}",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    #[test]
+    fn arbitrary_text_never_panics(text in "\\PC{0,400}") {
+        no_panic(&text);
+    }
+
+    #[test]
+    fn toml_like_text_never_panics(text in "([a-z_]{1,8} = ([0-9.e-]{1,6}|\"[a-z]{0,4}\"|\\[[0-9., ]{0,12}\\])\n|\\[[a-z_.]{1,12}\\]\n){0,20}") {
+        no_panic(&text);
+    }
+
+    #[test]
+    fn spliced_bundled_scenarios_never_panic(
+        which in 0usize..4,
+        at in 0usize..4000,
+        cut in 0usize..40,
+        insert in "\\PC{0,20}",
+    ) {
+        let texts = bundled();
+        let t = &texts[which];
+        let a = boundary(t, at);
+        let b = boundary(t, a + cut);
+        let mutated = format!("{}{}{}", &t[..a], insert, &t[b..]);
+        no_panic(&mutated);
+    }
+
+    #[test]
+    fn extreme_numbers_in_bundled_scenarios_never_panic(
+        which in 0usize..4,
+        nth in 0usize..200,
+        value in 0usize..NUMBERS.len(),
+    ) {
+        let texts = bundled();
+        let t = &texts[which];
+        // Replace the nth number literal in the file by an extreme value.
+        let mut starts = Vec::new();
+        let bytes = t.as_bytes();
+        for i in 0..bytes.len() {
+            let prev_ok = i == 0 || matches!(bytes[i - 1], b' ' | b'[' | b'=' );
+            if prev_ok && (bytes[i].is_ascii_digit() || bytes[i] == b'-') {
+                starts.push(i);
+            }
+        }
+        prop_assume!(!starts.is_empty());
+        let s = starts[nth % starts.len()];
+        let mut e = s + 1;
+        while e < bytes.len() && matches!(bytes[e], b'0'..=b'9' | b'.' | b'e' | b'E' | b'-' | b'+') {
+            e += 1;
+        }
+        let mutated = format!("{}{}{}", &t[..s], NUMBERS[value], &t[e..]);
+        no_panic(&mutated);
+    }
+}
