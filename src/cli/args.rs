@@ -1,0 +1,63 @@
+//! Command-line arguments (clap derive). Parsed values are checked further in
+//! [`super::config`] before any work starts.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// Ice loads in ship / bergy-bit collisions with R.E. Gagnon's IceCrush
+/// process-surface model.
+#[derive(Debug, Parser)]
+#[command(name = "icecrush-impact", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The three-stage impact plan: all hard ice, M2 only, then scheduled spalls.
+    Plan {
+        /// Scenario TOML file.
+        scenario: PathBuf,
+        /// Output folder (default: reports/<scenario file stem>/).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+    /// One run of the scenario as written (indentation test or impact).
+    Run {
+        /// Scenario TOML file.
+        scenario: PathBuf,
+        /// Output folder (default: reports/<scenario file stem>/).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+    /// Parse and validate a scenario only; exit 0 when it is valid.
+    Check {
+        /// Scenario TOML file.
+        scenario: PathBuf,
+    },
+    /// Time the paper-resolution pyramid model and print `key: value` lines.
+    Bench {
+        /// Time steps to time (>= 1).
+        #[arg(
+            long,
+            value_name = "N",
+            default_value_t = 200,
+            allow_negative_numbers = true
+        )]
+        steps: i64,
+        /// Worker threads (>= 1; default: all cores).
+        #[arg(long, value_name = "T", allow_negative_numbers = true)]
+        threads: Option<i64>,
+        /// Mesh density relative to the paper: the facet element size is 0.03 m / S
+        /// (S in (0, 4]; 1 = paper resolution).
+        #[arg(
+            long,
+            value_name = "S",
+            default_value_t = 1.0,
+            allow_negative_numbers = true
+        )]
+        scale: f64,
+    },
+}
