@@ -117,17 +117,31 @@ fn process_surface(
     };
 
     // Mesh resolution: a facet is a triangle with sides base, base/sqrt2, base/sqrt2.
+    // At most base/4 gives >= 4 elements along the base edge (and so >= 2.8 along the
+    // half-diagonals); the side check states the facet requirement itself.
     let max_es = base / 4.0;
-    let shortest_side = base / std::f64::consts::SQRT_2;
-    let along_side = (shortest_side / es).round();
-    if es > max_es || along_side < 2.0 {
+    if es > max_es {
         return Err(cx.invalid(
             "process_surface.element_size",
             fmt_num(es),
             format!(
-                "mesh too coarse ({along_side} elements along the shortest facet side, need >= 2): \
+                "mesh too coarse: {} elements along the base edge (need >= 4): \
                  set element_size <= base/4 = {} m",
+                fmt_num((base / es * 10.0).floor() / 10.0),
                 fmt_num(max_es)
+            ),
+        ));
+    }
+    let shortest_side = base / std::f64::consts::SQRT_2;
+    if (shortest_side / es).floor() < 2.0 {
+        return Err(cx.invalid(
+            "process_surface.element_size",
+            fmt_num(es),
+            format!(
+                "mesh too coarse: fewer than 2 elements along a facet side ({} m): \
+                 set element_size <= {} m",
+                fmt_num(shortest_side),
+                fmt_num(shortest_side / 2.0)
             ),
         ));
     }
@@ -253,9 +267,7 @@ fn plate(r: &RawPlate, ps: &ProcessSurfaceSpec, cx: &Ctx<'_>) -> Res<PlateSpec> 
                 ("plate.poisson", r.poisson.map(fmt_num)),
                 (
                     "plate.elements",
-                    r.elements
-                        .as_ref()
-                        .map(|e| format!("{:?}", e).replace(',', ", ").replace("  ", " ")),
+                    r.elements.as_ref().map(|e| format!("{e:?}")),
                 ),
             ];
             for (key, value) in elastic_only {
