@@ -16,12 +16,14 @@
 pub mod body;
 mod driver;
 pub mod effective_mass;
+mod impact_driver;
 pub mod popov;
 mod prescribed;
 pub mod rigid_bodies;
 pub mod site;
 
 pub use driver::{EndReason, PlateDriver};
+pub use impact_driver::RigidBodyDriver;
 pub use prescribed::PrescribedMotion;
 pub use body::{box_inertia, ellipsoid_inertia, tangent_axes, BodySpec, ImpactGeometry};
 pub use effective_mass::effective_mass;

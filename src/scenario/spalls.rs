@@ -1,60 +1,10 @@
 //! Validated spall schedule types: which facets die, and when.
 
-use std::fmt;
-
 use serde::Serialize;
 
-/// The two coincident facet sets of the process surface.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub enum FacetSet {
-    /// High-stress crushable foam (hard-zone ice, with M2).
-    M1,
-    /// Low-stress crushable foam (crushed ice).
-    M2,
-}
+pub use crate::geometry::{FacetId as FacetRef, FacetSet};
+pub use crate::spall::{SpallEvent, SpallTrigger};
 
-impl fmt::Display for FacetSet {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            FacetSet::M1 => "M1",
-            FacetSet::M2 => "M2",
-        })
-    }
-}
-
-/// One facet: a set, a layer (1 = top) and a quadrant (0..=3 round the base).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub struct FacetRef {
-    pub set: FacetSet,
-    /// Layer, counted from 1 at the top of the process surface.
-    pub layer: usize,
-    /// Quadrant 0..=3, going round the base.
-    pub quadrant: usize,
-}
-
-impl fmt::Display for FacetRef {
-    /// The report's facet label, e.g. `M1 L1 Q0`.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} L{} Q{}", self.set, self.layer, self.quadrant)
-    }
-}
-
-/// When a spall event fires.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub enum SpallTrigger {
-    /// At this simulated time, s (`time = 0.0`: dead from the start).
-    Time(f64),
-    /// When the penetration first reaches this depth, m.
-    Depth(f64),
-}
-
-/// One spall: at its trigger, every listed facet stops interacting within one step.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SpallEvent {
-    pub trigger: SpallTrigger,
-    /// The facets that die (non-empty, no facet twice in the whole schedule).
-    pub kill: Vec<FacetRef>,
-}
 
 /// How stage 3 of the plan triggers its scheduled spalls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -1,7 +1,7 @@
 use crate::geometry::FacetId;
 
 /// When a spall event fires.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub enum SpallTrigger {
     /// At a simulated time, s (0 means: dead from the start).
     Time(f64),
@@ -10,7 +10,7 @@ pub enum SpallTrigger {
 }
 
 /// One spall event: the facets it kills and when.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SpallEvent {
     pub trigger: SpallTrigger,
     pub kill: Vec<FacetId>,

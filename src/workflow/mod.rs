@@ -1,69 +1,15 @@
 //! Runs of a scenario: one run as written (`run`) and the three-stage plan (`plan`).
-//! (Interface stub while the solver lands; the CLI is written against it.)
 
-use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
+mod build;
+mod export;
+mod outcome;
+mod plan;
+mod run;
+mod stage;
 
-use crate::scenario::Scenario;
-
-/// One line of the end-of-run summary table the CLI prints on stdout.
-#[derive(Debug, Clone)]
-pub struct SummaryRow {
-    pub stage: String,
-    pub peak_force_n: f64,
-    pub time_of_peak_s: f64,
-    pub max_penetration_m: f64,
-    pub duration_s: f64,
-    pub impulse_ns: f64,
-    pub complete: bool,
-}
-
-/// What a finished (or interrupted) run or plan leaves behind.
-#[derive(Debug, Clone)]
-pub struct RunOutcome {
-    pub out_dir: PathBuf,
-    pub rows: Vec<SummaryRow>,
-    /// False when the run stopped early (instability, Ctrl-C); the report says so too.
-    pub complete: bool,
-    /// Why the run stopped early, if it did.
-    pub stop_reason: Option<String>,
-    /// True when the run was cancelled by the user (Ctrl-C): exit code 130.
-    pub cancelled: bool,
-}
-
-/// Progress callbacks; the CLI shows them as indicatif bars on stderr.
-pub trait Progress: Sync {
-    /// A stage starts; `end_time_s` is the simulated time it will run to at most.
-    fn stage_started(&self, name: &str, end_time_s: f64);
-    /// Simulated time reached in the current stage.
-    fn advance(&self, time_s: f64);
-    fn stage_finished(&self, name: &str);
-}
-
-/// A progress sink that shows nothing.
-pub struct NoProgress;
-impl Progress for NoProgress {
-    fn stage_started(&self, _: &str, _: f64) {}
-    fn advance(&self, _: f64) {}
-    fn stage_finished(&self, _: &str) {}
-}
-
-/// One run of the scenario as written. Writes the report folder `out_dir`.
-pub fn run(
-    _scenario: &Scenario,
-    _out_dir: &Path,
-    _progress: &dyn Progress,
-    _cancel: &AtomicBool,
-) -> anyhow::Result<RunOutcome> {
-    anyhow::bail!("run: solver not yet wired")
-}
-
-/// The three-stage impact plan. Writes the report folder `out_dir`.
-pub fn plan(
-    _scenario: &Scenario,
-    _out_dir: &Path,
-    _progress: &dyn Progress,
-    _cancel: &AtomicBool,
-) -> anyhow::Result<RunOutcome> {
-    anyhow::bail!("plan: solver not yet wired")
-}
+pub use build::{impact_driver, patch_config, stage_spec};
+pub use export::{stage_report, write_report, CsvSink};
+pub use outcome::{NoProgress, Progress, RunOutcome, SummaryRow};
+pub use plan::{plan, PlanBounds};
+pub use run::run;
+pub use stage::{build_patch, run_stage, NoSink, SampleSink, StageEnd, StageResult, StageSpec, BASE_COLUMNS};
