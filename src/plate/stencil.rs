@@ -1,0 +1,152 @@
+//! Assembled stiffness of the uniform plate grid as a nine-point nodal stencil.
+//!
+//! On a uniform grid the assembled stiffness row of a node only depends on which of its
+//! four neighbouring elements exist (nine node kinds: interior, four edges, four
+//! corners). Each node row of `K u` is then `sum` over the 3 x 3 neighbour nodes of a 3 x 3
+//! block times their displacements: 81 multiply-adds per node, no scatter, and node rows
+//! are independent (parallel without colouring). This is about half the work of
+//! `f_e = K_e u_e` per element plus the scatter.
+// Index loops mirror the element and stencil formulas (DOFs p, q; nodes a, b).
+#![allow(clippy::needless_range_loop)]
+
+use super::mesh::PlateMesh;
+use super::mitc4::NDOF_E;
+
+/// Node count from which the rows are computed on the rayon pool.
+const PARALLEL_MIN_NODES: usize = 2048;
+
+/// A column of a 3 x 3 block, padded to 4 so the column update is a 4-wide axpy.
+type Col = [f64; 4];
+
+/// The nine-point stencil: `cols[kind][(dj + 1) * 9 + (di + 1) * 3 + c]` is column `c`
+/// (w, psi_x, psi_y of the neighbour at offset (di, dj)) of the block coupling a node of
+/// `kind = 3 * cy + cx` (0: first, 1: inner, 2: last column/row) to that neighbour.
+#[derive(Clone, Debug)]
+pub struct NodeStencil {
+    cols: Box<[[Col; 27]; 9]>,
+}
+
+/// Column/row class of index `i` among `0..=n`: 0 first, 2 last, 1 in between.
+#[inline]
+fn class(i: usize, n: usize) -> usize {
+    if i == 0 {
+        0
+    } else if i == n {
+        2
+    } else {
+        1
+    }
+}
+
+impl NodeStencil {
+    /// Assembles the nine node kinds from the element stiffness (DOFs w, psi_x, psi_y per
+    /// node, nodes counter-clockwise from the lower-left one).
+    pub fn new(ke: &[[f64; NDOF_E]; NDOF_E]) -> Self {
+        // Offsets (ox, oy) of the element's local nodes from its lower-left node.
+        const LOCAL: [(usize, usize); 4] = [(0, 0), (1, 0), (1, 1), (0, 1)];
+        let mut cols = Box::new([[[0.0; 4]; 27]; 9]);
+        for cy in 0..3 {
+            for cx in 0..3 {
+                let kind = 3 * cy + cx;
+                // Element with lower-left node at offset (ex, ey) in {-1, 0} from our node.
+                for (ex, ey) in [(-1i32, -1i32), (0, -1), (0, 0), (-1, 0)] {
+                    let x_ok = (ex == -1 && cx != 0) || (ex == 0 && cx != 2);
+                    let y_ok = (ey == -1 && cy != 0) || (ey == 0 && cy != 2);
+                    if !(x_ok && y_ok) {
+                        continue;
+                    }
+                    let me = LOCAL
+                        .iter()
+                        .position(|&(ox, oy)| ox as i32 == -ex && oy as i32 == -ey)
+                        .expect("our node is a node of the element");
+                    for (b, &(ox, oy)) in LOCAL.iter().enumerate() {
+                        let di = ox as i32 + ex;
+                        let dj = oy as i32 + ey;
+                        let k = ((dj + 1) * 3 + (di + 1)) as usize;
+                        for c in 0..3 {
+                            for r in 0..3 {
+                                cols[kind][3 * k + c][r] += ke[3 * me + r][3 * b + c];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Self { cols }
+    }
+
+    /// Adds `K u` into `f` (both interleaved, length `3 * node_count`).
+    pub fn add_forces(&self, mesh: &PlateMesh, u: &[f64], f: &mut [f64]) {
+        let stride = 3 * (mesh.nx + 1);
+        let job = |(j, f_row): (usize, &mut [f64])| self.add_row(mesh, u, j, f_row);
+        if mesh.node_count() >= PARALLEL_MIN_NODES {
+            use rayon::prelude::*;
+            f.par_chunks_mut(stride).enumerate().for_each(job);
+        } else {
+            f.chunks_mut(stride).enumerate().for_each(job);
+        }
+    }
+
+    /// Adds `K u` for the nodes of row `j` into `f_row` (length `3 * (nx + 1)`).
+    fn add_row(&self, mesh: &PlateMesh, u: &[f64], j: usize, f_row: &mut [f64]) {
+        let (nx, ny) = (mesh.nx, mesh.ny);
+        let stride = 3 * (nx + 1);
+        let cy = class(j, ny);
+        let row = |jj: usize| &u[jj * stride..(jj + 1) * stride];
+        let rows: [Option<&[f64]>; 3] = [
+            (j > 0).then(|| row(j - 1)),
+            Some(row(j)),
+            (j < ny).then(|| row(j + 1)),
+        ];
+        // Edge columns (and every node of an edge row) by the general path.
+        let general = |i: usize, f_row: &mut [f64]| {
+            let cols = &self.cols[3 * cy + class(i, nx)];
+            let mut acc = [0.0; 4];
+            for (dj, r) in rows.iter().enumerate() {
+                let Some(r) = r else { continue };
+                for di in 0..3 {
+                    if (i == 0 && di == 0) || (i == nx && di == 2) {
+                        continue;
+                    }
+                    let ii = i + di - 1;
+                    for c in 0..3 {
+                        let col = &cols[9 * dj + 3 * di + c];
+                        let x = r[3 * ii + c];
+                        for q in 0..4 {
+                            acc[q] += col[q] * x;
+                        }
+                    }
+                }
+            }
+            for q in 0..3 {
+                f_row[3 * i + q] += acc[q];
+            }
+        };
+        if cy != 1 || nx < 2 {
+            for i in 0..=nx {
+                general(i, f_row);
+            }
+            return;
+        }
+        general(0, f_row);
+        general(nx, f_row);
+        // Interior nodes: all nine neighbours exist; 9 contiguous values per row.
+        let cols = &self.cols[4];
+        let (r0, r1, r2) = (rows[0].unwrap_or(&[]), row(j), rows[2].unwrap_or(&[]));
+        for i in 1..nx {
+            let s = 3 * (i - 1);
+            let (u0, u1, u2) = (&r0[s..s + 9], &r1[s..s + 9], &r2[s..s + 9]);
+            let mut acc = [0.0; 4];
+            for k in 0..9 {
+                let (a, b, c) = (u0[k], u1[k], u2[k]);
+                let (ca, cb, cc) = (&cols[k], &cols[9 + k], &cols[18 + k]);
+                for q in 0..4 {
+                    acc[q] += ca[q] * a + cb[q] * b + cc[q] * c;
+                }
+            }
+            for q in 0..3 {
+                f_row[3 * i + q] += acc[q];
+            }
+        }
+    }
+}
