@@ -2,4 +2,4 @@
 
 mod plate_facet;
 
-pub use plate_facet::{ContactNode, ContactStep, PlateFacetContact, PlateSurface, SurfacePoint};
+pub use plate_facet::{ContactNode, ContactStep, PlateFacetContact};

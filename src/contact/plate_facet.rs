@@ -9,21 +9,7 @@
 //! surface-to-surface contact finds nothing and is left out.
 
 use crate::mesh::NodeSet;
-
-/// A point of the plate's lower surface: plate nodes and bilinear weights.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SurfacePoint {
-    pub nodes: [u32; 4],
-    pub weights: [f64; 4],
-}
-
-/// What the contact needs from a plate.
-pub trait PlateSurface {
-    /// z of the plate's lower surface at `p`, m.
-    fn lower_z(&self, p: &SurfacePoint) -> f64;
-    /// Adds a z force (N) on the plate at `p`.
-    fn add_force(&mut self, p: &SurfacePoint, fz_n: f64);
-}
+use crate::plate::{CrushingPlate, SurfacePoint};
 
 /// One facet node that can touch the plate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,12 +77,12 @@ impl PlateFacetContact {
     }
 
     /// Adds the penalty forces to the nodes and the plate.
-    pub fn apply<P: PlateSurface>(&mut self, nodes: &mut NodeSet, plate: &mut P) -> ContactStep {
+    pub fn apply<P: CrushingPlate>(&mut self, nodes: &mut NodeSet, plate: &mut P) -> ContactStep {
         let mut out = ContactStep::default();
         for i in 0..self.node.len() {
             let n = self.node[i] as usize;
             let p = &self.point[i];
-            let gap = plate.lower_z(p) - nodes.z[n];
+            let gap = plate.lower_surface_z_at(p) - nodes.z[n];
             if gap >= 0.0 {
                 self.force[i] = 0.0;
                 continue;
@@ -106,7 +92,7 @@ impl PlateFacetContact {
             let f = k * d;
             self.force[i] = f;
             nodes.fz[n] -= f;
-            plate.add_force(p, f);
+            plate.add_force_at(p, f);
             out.force_n += f;
             out.energy_j += 0.5 * k * d * d;
             out.moment_nm[0] += f * nodes.y[n];
@@ -119,39 +105,27 @@ impl PlateFacetContact {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    struct Flat {
-        z: f64,
-        force: f64,
-    }
-
-    impl PlateSurface for Flat {
-        fn lower_z(&self, _: &SurfacePoint) -> f64 {
-            self.z
-        }
-        fn add_force(&mut self, _: &SurfacePoint, f: f64) {
-            self.force += f;
-        }
-    }
+    use crate::plate::RigidPlate;
 
     #[test]
     fn penetrating_nodes_are_pushed_back_equal_and_opposite() {
-        let mut nodes = NodeSet::new(vec![0.0, 1.0], vec![0.0, 0.0], vec![0.1, 0.2]);
+        let mut nodes = NodeSet::new(vec![0.0, 0.5], vec![0.0, 0.0], vec![0.1, 0.2]);
+        let mut plate = RigidPlate::new([2.0, 2.0], [0.0, 0.0], 0.15, 0.0).unwrap();
         let entries: Vec<ContactNode> = (0..2)
             .map(|n| ContactNode {
                 node: n,
                 stiffness_n_m: 1.0e6,
-                point: SurfacePoint::default(),
+                point: plate.locate(nodes.x[n as usize], 0.0).unwrap(),
             })
             .collect();
         let mut c = PlateFacetContact::new(&entries);
-        let mut plate = Flat { z: 0.15, force: 0.0 };
         nodes.clear_forces();
+        plate.begin_step();
         let s = c.apply(&mut nodes, &mut plate);
         // Only node 1 (z = 0.2) is above the plate's lower surface (0.15): 0.05 m deep.
         let expected = 1.0e6 * 0.05;
         assert!((s.force_n - expected).abs() < 1e-6, "force {} vs {expected}", s.force_n);
-        assert!((plate.force - expected).abs() < 1e-6);
+        assert!((plate.external_force() - expected).abs() < 1e-6, "plate force {}", plate.external_force());
         assert!((nodes.fz[1] + expected).abs() < 1e-6 && nodes.fz[0] == 0.0);
         assert!((s.energy_j - 0.5 * 1.0e6 * 0.05 * 0.05).abs() < 1e-9);
     }

@@ -2,11 +2,7 @@
 //! plate, their contact and the spall schedule, stepped together.
 
 mod config;
-mod maps;
 mod model;
-mod plate_model;
 
 pub use config::{PatchConfig, PlateConfig};
-pub use maps::PressureGrid;
 pub use model::{Patch, PatchSample, PatchStep};
-pub use plate_model::PlateModel;

@@ -7,7 +7,10 @@ use crate::mesh::{Constraint, NodeSet};
 use crate::solver::{integrate_nodes, EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams};
 use crate::spall::{SpallRecord, SpallSchedule};
 
-use super::{PatchConfig, PlateConfig, PlateModel, PressureGrid};
+use crate::plate::{CrushingPlate, MindlinPlate, Plate, RigidPlate};
+use crate::report::PressureMap;
+
+use super::{PatchConfig, PlateConfig};
 
 /// What one patch step did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -48,7 +51,9 @@ pub struct Patch {
     pub nodes: NodeSet,
     /// `blocks[0]` is the M1 set, `blocks[1]` the M2 set; element `e` of both is the same hex.
     pub blocks: [HexBlock; 2],
-    pub plate: PlateModel,
+    pub plate: Plate,
+    /// Energy of the plate at the start (kinetic), J.
+    plate_e0_j: f64,
     mesh: SetMesh,
     set_nodes: usize,
     /// Plan position of each set node, its coordinates and tributary plan area (m2).
@@ -72,7 +77,6 @@ pub struct Patch {
     contact_dt_s: f64,
     last_force_n: f64,
     apex_z: f64,
-    plate_z0: f64,
     // Scratch for sampling (no allocation per sample).
     plan_flag: Vec<u8>,
     plan_force: Vec<f64>,
@@ -160,7 +164,7 @@ impl Patch {
         }
         let apex_z = mesh.z.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let plate_z0 = apex_z + config.initial_gap_m;
-        let plate = PlateModel::new(&config.plate, plate_z0)?;
+        let plate = build_plate(&config.plate, config.geometry.base_m, plate_z0)?;
         let plate_dt_s = plate.stable_time_step();
         let layers = config.geometry.layers;
         let schedule = SpallSchedule::new(config.spalls.clone());
@@ -169,6 +173,7 @@ impl Patch {
             nodes,
             blocks: [b1, b2],
             plate,
+            plate_e0_j: 0.0,
             set_nodes: n,
             plan_of,
             plan_area,
@@ -189,7 +194,6 @@ impl Patch {
             contact_dt_s: f64::INFINITY,
             last_force_n: 0.0,
             apex_z,
-            plate_z0,
             plan_flag: vec![0; plan_count],
             plan_force: vec![0.0; plan_count],
             mesh,
@@ -204,7 +208,7 @@ impl Patch {
         }
         patch.stable_dt_s = stable.min(patch.plate_dt_s).min(patch.contact_dt_s);
         patch.dt_next_s = patch.params.fixed_dt_s.unwrap_or(patch.params.safety * patch.stable_dt_s);
-        patch.energy.kinetic_j = patch.nodes.kinetic_energy() + patch.plate.kinetic_energy();
+        patch.energy.kinetic_j = patch.nodes.kinetic_energy();
         patch.energy.initial_j = patch.energy.kinetic_j;
         Ok(patch)
     }
@@ -215,11 +219,37 @@ impl Patch {
     }
 
     pub fn shells(&self) -> usize {
-        self.plate.element_count()
+        match &self.plate {
+            Plate::Elastic(p) => p.element_count(),
+            Plate::Rigid(_) => 0,
+        }
     }
 
     pub fn node_count(&self) -> usize {
-        self.nodes.len() + self.plate.node_count()
+        self.nodes.len()
+            + match &self.plate {
+                Plate::Elastic(p) => p.node_count(),
+                Plate::Rigid(_) => 0,
+            }
+    }
+
+    /// Sets the plate moving at `vz_m_s` as a whole before the first step (an impact starts
+    /// with the hull already moving; an indentation test with the plate at its rate), so no
+    /// start-up jolt rings through the plate. Its kinetic energy joins the initial energy.
+    pub fn start_plate(&mut self, vz_m_s: f64) -> Result<(), SolverError> {
+        if self.steps > 0 {
+            return Err(SolverError::Setup("the plate can only be started before the first step".into()));
+        }
+        match &mut self.plate {
+            Plate::Elastic(p) => p.set_uniform_velocity(vz_m_s),
+            Plate::Rigid(p) => p.set_uniform_velocity(vz_m_s),
+        }
+        .map_err(|e| SolverError::Setup(format!("plate: {e}")))?;
+        self.plate.set_prescribed_velocity_all(vz_m_s);
+        self.plate_e0_j = self.plate.kinetic_energy();
+        self.energy.initial_j = self.energy.kinetic_j + self.plate_e0_j;
+        self.energy.plate_j = self.plate_e0_j;
+        Ok(())
     }
 
     /// The step the next call will take, s.
@@ -326,7 +356,10 @@ impl Patch {
                 entries.push(ContactNode {
                     node: k as u32,
                     stiffness_n_m: self.contact_penalty * e_set[set] * top_area[k] / top_h[k],
-                    point: self.plate.surface_point(self.nodes.x[k], self.nodes.y[k]),
+                    point: self
+                        .plate
+                        .locate(self.nodes.x[k], self.nodes.y[k])
+                        .expect("the plate covers the process surface (checked at build)"),
                 });
             }
         }
@@ -387,13 +420,15 @@ impl Patch {
             self.energy.damping_j += s.damping_j;
             stable = stable.min(s.stable_dt_s);
         }
-        let c = self.plate.apply_contact(&mut self.contact, &mut self.nodes);
+        let c = self.contact.apply(&mut self.nodes, &mut self.plate);
         let ns = integrate_nodes(&mut self.nodes, dt, self.time_s, self.steps)?;
-        let ps = self.plate.step(dt, plate_velocity_m_s, self.time_s)?;
-        self.energy.kinetic_j = ns.kinetic_j + ps.kinetic_j;
-        self.energy.plate_strain_j = ps.strain_j;
+        self.plate.set_prescribed_velocity_all(plate_velocity_m_s);
+        let ps = self.plate.step(dt).map_err(|e| SolverError::Setup(format!("plate: {e}")))?;
+        self.energy.kinetic_j = ns.kinetic_j;
+        // The plate's integrator conserves its energy exactly up to the work done on it.
+        self.energy.plate_j = self.plate_e0_j + self.plate.prescribed_work() + self.plate.external_work();
         self.energy.contact_j = c.energy_j;
-        self.energy.external_work_j += ns.constraint_work_j + ps.constraint_work_j;
+        self.energy.external_work_j += ns.constraint_work_j + ps.prescribed_work_j;
         self.time_s += dt;
         self.steps += 1;
         self.dt_prev_s = dt;
@@ -445,7 +480,7 @@ impl Patch {
         let mut s = PatchSample {
             time_s: self.time_s,
             force_n: self.last_force_n,
-            plate_centre_m: self.plate.centre_z() - self.plate_z0,
+            plate_centre_m: self.plate.centre_displacement(),
             energy: self.energy,
             balance_error: self.energy.balance_error(),
             ..Default::default()
@@ -471,7 +506,7 @@ impl Patch {
     }
 
     /// A top-view raster (`cells` x `cells` over the base) of the contact pressure now.
-    pub fn pressure_grid(&mut self, cells: usize) -> PressureGrid {
+    pub fn pressure_map(&mut self, stage: &str, cells: usize) -> PressureMap {
         self.classify_plan();
         let cells = cells.max(1);
         let half = 0.5 * self.mesh_base_m();
@@ -493,7 +528,8 @@ impl Patch {
             .zip(&area)
             .map(|(&f, &a)| if f > 0.0 && a > 0.0 { f / a } else { f64::NAN })
             .collect();
-        PressureGrid {
+        PressureMap {
+            stage: stage.to_string(),
             time_s: self.time_s,
             x0_m: -half,
             y0_m: -half,
@@ -536,3 +572,26 @@ impl Patch {
     }
 }
 
+
+/// The plate of a patch, its lower surface at `z_lower_m` above the patch origin.
+fn build_plate(config: &PlateConfig, base_m: f64, z_lower_m: f64) -> Result<Plate, SolverError> {
+    let err = |e: crate::plate::PlateError| SolverError::Setup(format!("plate: {e}"));
+    Ok(match config {
+        // The rigid panel's mass belongs to the body that drives it: none here.
+        PlateConfig::Rigid => Plate::Rigid(RigidPlate::new([base_m * 1.001, base_m * 1.001], [0.0, 0.0], z_lower_m, 0.0).map_err(err)?),
+        PlateConfig::Elastic { mesh, material } => {
+            let half = 0.5 * base_m;
+            let [sx, sy] = mesh.size_m;
+            if 0.5 * sx < half || 0.5 * sy < half {
+                return Err(SolverError::Setup(format!(
+                    "plate: size {sx} x {sy} m does not cover the {base_m} m base of the process surface"
+                )));
+            }
+            let mut p = MindlinPlate::new(*mesh, *material, z_lower_m + 0.5 * material.thickness_m).map_err(err)?;
+            for n in mesh.corner_nodes() {
+                p.prescribe_velocity(n, 0.0).map_err(err)?;
+            }
+            Plate::Elastic(Box::new(p))
+        }
+    })
+}

@@ -13,8 +13,8 @@ pub struct EnergyAccount {
     pub hourglass_j: f64,
     /// Work of the foam damper and the bulk viscosity.
     pub damping_j: f64,
-    /// Strain energy of the elastic plate.
-    pub plate_strain_j: f64,
+    /// Kinetic + strain energy of the plate.
+    pub plate_j: f64,
     /// Elastic energy stored in the penalty contact springs.
     pub contact_j: f64,
     /// Work done on the model by prescribed motion and external loads.
@@ -30,7 +30,7 @@ impl EnergyAccount {
     pub fn total_j(&self) -> f64 {
         self.kinetic_j
             + self.internal_j
-            + self.plate_strain_j
+            + self.plate_j
             + self.hourglass_j
             + self.damping_j
             + self.contact_j

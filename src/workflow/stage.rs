@@ -4,7 +4,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use crate::coupling::{EndReason, PlateDriver};
-use crate::patch::{Patch, PatchConfig, PressureGrid};
+use crate::patch::{Patch, PatchConfig};
+use crate::report::PressureMap;
 use crate::solver::{EnergyAccount, SolverError};
 use crate::spall::SpallRecord;
 
@@ -113,7 +114,7 @@ pub struct StageResult {
     /// Energy balance error of the whole system (patch and bodies), fraction.
     pub balance_error: f64,
     pub spalls: Vec<SpallRecord>,
-    pub maps: Vec<PressureGrid>,
+    pub maps: Vec<PressureMap>,
     pub end: StageEnd,
     pub time_s: f64,
     pub hexahedra: usize,
@@ -265,7 +266,8 @@ pub fn run_stage(
         sink.row(row);
         r.rows.push(row.clone());
     };
-    record(&mut patch, driver, patch.next_dt(), &mut r, &mut row);
+    let dt0 = patch.next_dt();
+    record(&mut patch, driver, dt0, &mut r, &mut row);
     next_sample += interval;
     let mut last_progress = Instant::now();
     let mut dt_sum = 0.0;
@@ -324,7 +326,7 @@ pub fn run_stage(
             }
         }
         while next_map < map_times.len() && t >= map_times[next_map] {
-            r.maps.push(patch.pressure_grid(spec.map_cells));
+            r.maps.push(patch.pressure_map(&spec.name, spec.map_cells));
             next_map += 1;
         }
         if last_progress.elapsed().as_millis() >= 100 {
@@ -338,7 +340,8 @@ pub fn run_stage(
     }
     if !matches!(r.end, StageEnd::Finished(_)) {
         // Keep the state reached as the last sample.
-        record(&mut patch, driver, patch.next_dt(), &mut r, &mut row);
+        let dt = patch.next_dt();
+        record(&mut patch, driver, dt, &mut r, &mut row);
     }
     r.time_s = patch.time_s;
     r.steps = patch.steps;
