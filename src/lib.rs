@@ -5,6 +5,10 @@
 //! geometry -> mesh -> material -> element -> solver -> plate -> contact -> spall
 //! -> patch -> coupling -> workflow -> report.
 
+// Numeric kernels index several flat arrays in lockstep, and `!(x > 0.0)` is the
+// deliberate way to reject NaN along with non-positive values.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod contact;
 pub mod coupling;
 pub mod element;

@@ -4,7 +4,9 @@
 
 use icecrush::material::{CrushableFoam, LinearElastic, Material, YieldCurve};
 use icecrush::mesh::{box_mesh, Constraint};
-use icecrush::solver::{ElementParams, ExplicitSolver, HexBlock, Kinematics, Model, SolverError, SolverParams};
+use icecrush::solver::{
+    ElementParams, ExplicitSolver, HexBlock, Kinematics, Model, SolverError, SolverParams,
+};
 
 fn paper_foam(curve: &[[f64; 2]], damping: f64) -> CrushableFoam {
     CrushableFoam {
@@ -36,7 +38,9 @@ fn column(material: Material, n: usize, kin: Kinematics) -> Column {
     let (mut nodes, hexes) = box_mesh([1, 1, n], [0.03, 0.03, height], [0.0, 0.0, 0.0]);
     let nn = nodes.len();
     let bottom: Vec<usize> = (0..nn).filter(|&i| nodes.z[i] < 1e-12).collect();
-    let top: Vec<usize> = (0..nn).filter(|&i| (nodes.z[i] - height).abs() < 1e-12).collect();
+    let top: Vec<usize> = (0..nn)
+        .filter(|&i| (nodes.z[i] - height).abs() < 1e-12)
+        .collect();
     let free = match kin {
         Kinematics::Column => Constraint::AlongZ,
         Kinematics::General => Constraint::Free,
@@ -46,7 +50,12 @@ fn column(material: Material, n: usize, kin: Kinematics) -> Column {
     let block = HexBlock::new("foam", material, hexes, kin, &nodes).unwrap();
     let mut model = Model::new(nodes, vec![block]);
     let solver = ExplicitSolver::new(SolverParams::default(), &mut model).unwrap();
-    Column { model, solver, top, height }
+    Column {
+        model,
+        solver,
+        top,
+        height,
+    }
 }
 
 impl Column {
@@ -128,7 +137,10 @@ fn check_foam_column(curve: &[[f64; 2]], n: usize, kin: Kinematics) {
     c.run_to_strain(residual - 0.02, 0.02);
     for e in 0..c.model.blocks[0].len() {
         let s = c.model.blocks[0].stress_zz(e);
-        assert!(s <= 1e-6 * s_max.abs(), "{kin:?} x{n}: tension {s:.3e} Pa beyond the cutoff 0");
+        assert!(
+            s <= 1e-6 * s_max.abs(),
+            "{kin:?} x{n}: tension {s:.3e} Pa beyond the cutoff 0"
+        );
     }
 }
 
@@ -177,7 +189,11 @@ fn patch_test_on_distorted_mesh() {
     let block = HexBlock::new("steel", mat, hexes, Kinematics::General, &nodes).unwrap();
     let mut model = Model::new(nodes, vec![block]);
     let params = SolverParams {
-        element: ElementParams { hourglass_qh: 0.1, bulk_q1: 0.0, bulk_q2: 0.0 },
+        element: ElementParams {
+            hourglass_qh: 0.1,
+            bulk_q1: 0.0,
+            bulk_q2: 0.0,
+        },
         ..Default::default()
     };
     let mut solver = ExplicitSolver::new(params, &mut model).unwrap();
@@ -227,8 +243,12 @@ fn elastic_bar_wave_arrives_at_l_over_c() {
     let length = 1.0;
     let (mut model, c) = elastic_bar(200, length);
     let nn = model.nodes.len();
-    let far: Vec<usize> = (0..nn).filter(|&i| (model.nodes.z[i] - length).abs() < 1e-12).collect();
-    let near: Vec<usize> = (0..nn).filter(|&i| model.nodes.z[i].abs() < 1e-12).collect();
+    let far: Vec<usize> = (0..nn)
+        .filter(|&i| (model.nodes.z[i] - length).abs() < 1e-12)
+        .collect();
+    let near: Vec<usize> = (0..nn)
+        .filter(|&i| model.nodes.z[i].abs() < 1e-12)
+        .collect();
     for &i in &near {
         model.nodes.prescribe(i, [0.0, 0.0, 1.0]);
     }
@@ -273,7 +293,11 @@ fn vibrating_block(poisson: f64) -> (Model, ExplicitSolver) {
     let block = HexBlock::new("al", mat, hexes, Kinematics::General, &nodes).unwrap();
     let mut model = Model::new(nodes, vec![block]);
     let params = SolverParams {
-        element: ElementParams { hourglass_qh: 0.1, bulk_q1: 0.0, bulk_q2: 0.0 },
+        element: ElementParams {
+            hourglass_qh: 0.1,
+            bulk_q1: 0.0,
+            bulk_q2: 0.0,
+        },
         ..Default::default()
     };
     let solver = ExplicitSolver::new(params, &mut model).unwrap();
@@ -325,7 +349,9 @@ fn time_step_above_stable_is_detected() {
     for i in 0..model.nodes.len() {
         model.nodes.vz[i] = 0.01 * (model.nodes.z[i] * 40.0).sin();
     }
-    let fixed: Vec<usize> = (0..model.nodes.len()).filter(|&i| model.nodes.z[i] < 1e-12).collect();
+    let fixed: Vec<usize> = (0..model.nodes.len())
+        .filter(|&i| model.nodes.z[i] < 1e-12)
+        .collect();
     model.nodes.set_constraints(fixed, Constraint::Fixed);
     let params = SolverParams {
         fixed_dt_s: Some(1.5 * dx / c),
@@ -340,8 +366,16 @@ fn time_step_above_stable_is_detected() {
         }
     }
     match err {
-        Some(SolverError::Unstable { time_s, dt_s, stable_dt_s, .. }) => {
-            assert!(dt_s > stable_dt_s, "reported dt {dt_s} not above the stable {stable_dt_s}");
+        Some(SolverError::Unstable {
+            time_s,
+            dt_s,
+            stable_dt_s,
+            ..
+        }) => {
+            assert!(
+                dt_s > stable_dt_s,
+                "reported dt {dt_s} not above the stable {stable_dt_s}"
+            );
             assert!(time_s > 0.0);
         }
         Some(SolverError::NonFinite { time_s, .. }) => assert!(time_s > 0.0),
@@ -357,4 +391,3 @@ fn time_step_above_stable_is_detected() {
         solver.step(&mut model).expect("stable step must run");
     }
 }
-

@@ -124,8 +124,16 @@ mod tests {
         let s = c.apply(&mut nodes, &mut plate);
         // Only node 1 (z = 0.2) is above the plate's lower surface (0.15): 0.05 m deep.
         let expected = 1.0e6 * 0.05;
-        assert!((s.force_n - expected).abs() < 1e-6, "force {} vs {expected}", s.force_n);
-        assert!((plate.external_force() - expected).abs() < 1e-6, "plate force {}", plate.external_force());
+        assert!(
+            (s.force_n - expected).abs() < 1e-6,
+            "force {} vs {expected}",
+            s.force_n
+        );
+        assert!(
+            (plate.external_force() - expected).abs() < 1e-6,
+            "plate force {}",
+            plate.external_force()
+        );
         assert!((nodes.fz[1] + expected).abs() < 1e-6 && nodes.fz[0] == 0.0);
         assert!((s.energy_j - 0.5 * 1.0e6 * 0.05 * 0.05).abs() < 1e-9);
     }

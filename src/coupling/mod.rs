@@ -22,14 +22,14 @@ mod prescribed;
 pub mod rigid_bodies;
 pub mod site;
 
-pub use driver::{EndReason, PlateDriver};
-pub use impact_driver::RigidBodyDriver;
-pub use prescribed::PrescribedMotion;
 pub use body::{box_inertia, ellipsoid_inertia, tangent_axes, BodySpec, ImpactGeometry};
+pub use driver::{EndReason, PlateDriver};
 pub use effective_mass::effective_mass;
+pub use impact_driver::RigidBodyDriver;
 pub use popov::{
     fit_pressure_area, popov_estimate, pyramid_area_coefficient, PopovEstimate, PressureAreaFit,
 };
+pub use prescribed::PrescribedMotion;
 pub use rigid_bodies::{BodyState, ContactFrame, PatchLoad, RigidBodyPair};
 pub use site::{find_impact_site, IceShape, ImpactSite, ShipShape};
 

@@ -11,6 +11,7 @@
 //!   (the patch test), with `G_x` the mean-quadrature gradient of the bilinear footprint.
 //! - the nodal forces are the exact transpose of that operator, so the stress power equals
 //!   the nodal force power and energy is conserved.
+//!
 //! Flanagan-Belytschko hourglass control acts on the z velocities with shape vectors built
 //! from the same operator, so they are orthogonal to every linear field.
 
@@ -144,8 +145,13 @@ pub struct ColumnKinematics {
 
 /// Characteristic length `V / largest face area`, m, of a column element.
 #[inline(always)]
-pub fn column_characteristic_length(c: &ColumnConstants, k: &ColumnKinematics, z: &[f64; 8]) -> f64 {
-    let cap = c.footprint_area_m2 * (1.0 + k.slope[0] * k.slope[0] + k.slope[1] * k.slope[1]).sqrt();
+pub fn column_characteristic_length(
+    c: &ColumnConstants,
+    k: &ColumnKinematics,
+    z: &[f64; 8],
+) -> f64 {
+    let cap =
+        c.footprint_area_m2 * (1.0 + k.slope[0] * k.slope[0] + k.slope[1] * k.slope[1]).sqrt();
     let mut largest = cap;
     for e in 0..4 {
         let n = (e + 1) & 3;
@@ -283,7 +289,10 @@ mod tests {
         let c = ColumnConstants::new(&x).unwrap();
         let v = c.volume(&x[2]);
         let v_ref = super::super::volume(&x);
-        assert!(((v - v_ref) / v_ref).abs() < 1e-12, "column V {v} vs hex8 V {v_ref}");
+        assert!(
+            ((v - v_ref) / v_ref).abs() < 1e-12,
+            "column V {v} vs hex8 V {v_ref}"
+        );
     }
 
     #[test]
@@ -297,12 +306,25 @@ mod tests {
         }
         let k = column_kinematics(&c, &x[2], &vz);
         assert!((k.rate[0] - d).abs() < 1e-12, "D_zz {} vs {d}", k.rate[0]);
-        assert!((k.rate[1] - 0.5 * a).abs() < 1e-12, "D_xz {} vs {}", k.rate[1], 0.5 * a);
-        assert!((k.rate[2] - 0.5 * b).abs() < 1e-12, "D_yz {} vs {}", k.rate[2], 0.5 * b);
+        assert!(
+            (k.rate[1] - 0.5 * a).abs() < 1e-12,
+            "D_xz {} vs {}",
+            k.rate[1],
+            0.5 * a
+        );
+        assert!(
+            (k.rate[2] - 0.5 * b).abs() < 1e-12,
+            "D_yz {} vs {}",
+            k.rate[2],
+            0.5 * b
+        );
         let mut f = [0.0; 8];
         let p = column_hourglass_add(&c, &k, &x[2], &vz, 1.0, &mut f);
         let fmax = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        assert!(p.abs() < 1e-20 && fmax < 1e-12, "hourglass power {p}, force {fmax}");
+        assert!(
+            p.abs() < 1e-20 && fmax < 1e-12,
+            "hourglass power {p}, force {fmax}"
+        );
     }
 
     #[test]
@@ -333,6 +355,9 @@ mod tests {
         let p = column_hourglass_add(&c, &k, &x[2], &vz, 2.0, &mut f);
         let nodal: f64 = -(0..8).map(|i| f[i] * vz[i]).sum::<f64>();
         assert!(p > 0.0, "hourglass power {p} must be positive");
-        assert!(((nodal - p) / p).abs() < 1e-12, "force power {nodal} vs {p}");
+        assert!(
+            ((nodal - p) / p).abs() < 1e-12,
+            "force power {nodal} vs {p}"
+        );
     }
 }

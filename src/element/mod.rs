@@ -10,11 +10,11 @@ mod viscosity;
 pub use hex8::{
     b_vectors_into, characteristic_length, internal_force_into, strain_rate, volume, Hex8,
 };
-pub use hourglass::{
-    hourglass_coefficient, hourglass_force_into, hourglass_shape_into, HOURGLASS_BASE, QH_DEFAULT,
-};
-pub use viscosity::{bulk_viscosity, bulk_viscosity_length, Q1_DEFAULT, Q2_DEFAULT};
 pub use hex8_column::{
     column_characteristic_length, column_force_into, column_hourglass_add, column_kinematics,
     ColumnConstants, ColumnError, ColumnKinematics,
 };
+pub use hourglass::{
+    hourglass_coefficient, hourglass_force_into, hourglass_shape_into, HOURGLASS_BASE, QH_DEFAULT,
+};
+pub use viscosity::{bulk_viscosity, bulk_viscosity_length, Q1_DEFAULT, Q2_DEFAULT};

@@ -31,7 +31,10 @@ impl NodeSet {
     /// Nodes at the given positions, at rest, free, without mass.
     pub fn new(x: Vec<f64>, y: Vec<f64>, z: Vec<f64>) -> Self {
         let n = x.len();
-        assert!(y.len() == n && z.len() == n, "coordinate arrays differ in length");
+        assert!(
+            y.len() == n && z.len() == n,
+            "coordinate arrays differ in length"
+        );
         let mut set = NodeSet {
             x,
             y,

@@ -4,7 +4,9 @@ use crate::contact::{ContactNode, PlateFacetContact};
 use crate::geometry::{pyramid_set_mesh, FacetId, FacetSet, SetMesh};
 use crate::material::{CrushableFoam, Material};
 use crate::mesh::{Constraint, NodeSet};
-use crate::solver::{integrate_nodes, EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams};
+use crate::solver::{
+    integrate_nodes, EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams,
+};
 use crate::spall::{SpallRecord, SpallSchedule};
 
 use crate::plate::{CrushingPlate, MindlinPlate, Plate, RigidPlate};
@@ -129,8 +131,22 @@ impl Patch {
             .collect();
         nodes.set_constraints(base, Constraint::Fixed);
         let split = if config.split_mass { 0.5 } else { 1.0 };
-        let b1 = foam_block("M1", &config.m1, split * config.m1.density_kg_m3, &mesh, 0, &nodes)?;
-        let b2 = foam_block("M2", &config.m2, split * config.m2.density_kg_m3, &mesh, n as u32, &nodes)?;
+        let b1 = foam_block(
+            "M1",
+            &config.m1,
+            split * config.m1.density_kg_m3,
+            &mesh,
+            0,
+            &nodes,
+        )?;
+        let b2 = foam_block(
+            "M2",
+            &config.m2,
+            split * config.m2.density_kg_m3,
+            &mesh,
+            n as u32,
+            &nodes,
+        )?;
 
         // Plan positions: node columns share x, y.
         let mut plan_of = vec![0u32; n];
@@ -139,7 +155,10 @@ impl Patch {
             let scale = 1e9 / config.geometry.base_m.max(1e-9);
             let mut map = std::collections::HashMap::new();
             for i in 0..n {
-                let key = ((mesh.x[i] * scale).round() as i64, (mesh.y[i] * scale).round() as i64);
+                let key = (
+                    (mesh.x[i] * scale).round() as i64,
+                    (mesh.y[i] * scale).round() as i64,
+                );
                 let id = *map.entry(key).or_insert_with(|| {
                     plan_xy.push([mesh.x[i], mesh.y[i]]);
                     plan_xy.len() - 1
@@ -204,10 +223,16 @@ impl Patch {
         patch.nodes.clear_forces();
         let mut stable = f64::INFINITY;
         for b in patch.blocks.iter_mut() {
-            stable = stable.min(b.compute_forces(&mut patch.nodes, 0.0, &patch.params.element, 0.0, 0)?.stable_dt_s);
+            stable = stable.min(
+                b.compute_forces(&mut patch.nodes, 0.0, &patch.params.element, 0.0, 0)?
+                    .stable_dt_s,
+            );
         }
         patch.stable_dt_s = stable.min(patch.plate_dt_s).min(patch.contact_dt_s);
-        patch.dt_next_s = patch.params.fixed_dt_s.unwrap_or(patch.params.safety * patch.stable_dt_s);
+        patch.dt_next_s = patch
+            .params
+            .fixed_dt_s
+            .unwrap_or(patch.params.safety * patch.stable_dt_s);
         patch.energy.kinetic_j = patch.nodes.kinetic_energy();
         patch.energy.initial_j = patch.energy.kinetic_j;
         Ok(patch)
@@ -238,7 +263,9 @@ impl Patch {
     /// start-up jolt rings through the plate. Its kinetic energy joins the initial energy.
     pub fn start_plate(&mut self, vz_m_s: f64) -> Result<(), SolverError> {
         if self.steps > 0 {
-            return Err(SolverError::Setup("the plate can only be started before the first step".into()));
+            return Err(SolverError::Setup(
+                "the plate can only be started before the first step".into(),
+            ));
         }
         match &mut self.plate {
             Plate::Elastic(p) => p.set_uniform_velocity(vz_m_s),
@@ -303,7 +330,6 @@ impl Patch {
         dt
     }
 }
-
 
 impl Patch {
     /// Recomputes what depends on which elements are alive: lumped masses, the exposed top
@@ -370,7 +396,11 @@ impl Patch {
     /// Fires the spall events due now (time, or `penetration_m` for depth events): their
     /// facets die at once, with all their contacts and ties. Returns how many events fired.
     pub fn apply_due_spalls(&mut self, penetration_m: f64) -> Result<usize, SolverError> {
-        if self.schedule.take_due(self.time_s, penetration_m).is_empty() {
+        if self
+            .schedule
+            .take_due(self.time_s, penetration_m)
+            .is_empty()
+        {
             return Ok(0);
         }
         let due = self.schedule.last_due().to_vec();
@@ -414,7 +444,13 @@ impl Patch {
         self.plate.begin_step();
         let mut stable = f64::INFINITY;
         for b in self.blocks.iter_mut() {
-            let s = b.compute_forces(&mut self.nodes, self.dt_prev_s, &self.params.element, self.time_s, self.steps)?;
+            let s = b.compute_forces(
+                &mut self.nodes,
+                self.dt_prev_s,
+                &self.params.element,
+                self.time_s,
+                self.steps,
+            )?;
             self.energy.internal_j += s.internal_j;
             self.energy.hourglass_j += s.hourglass_j;
             self.energy.damping_j += s.damping_j;
@@ -423,10 +459,14 @@ impl Patch {
         let c = self.contact.apply(&mut self.nodes, &mut self.plate);
         let ns = integrate_nodes(&mut self.nodes, dt, self.time_s, self.steps)?;
         self.plate.set_prescribed_velocity_all(plate_velocity_m_s);
-        let ps = self.plate.step(dt).map_err(|e| SolverError::Setup(format!("plate: {e}")))?;
+        let ps = self
+            .plate
+            .step(dt)
+            .map_err(|e| SolverError::Setup(format!("plate: {e}")))?;
         self.energy.kinetic_j = ns.kinetic_j;
         // The plate's integrator conserves its energy exactly up to the work done on it.
-        self.energy.plate_j = self.plate_e0_j + self.plate.prescribed_work() + self.plate.external_work();
+        self.energy.plate_j =
+            self.plate_e0_j + self.plate.prescribed_work() + self.plate.external_work();
         self.energy.contact_j = c.energy_j;
         self.energy.external_work_j += ns.constraint_work_j + ps.prescribed_work_j;
         self.time_s += dt;
@@ -443,7 +483,10 @@ impl Patch {
             dt,
             stable,
         )?;
-        self.dt_next_s = self.params.fixed_dt_s.unwrap_or(self.params.safety * stable);
+        self.dt_next_s = self
+            .params
+            .fixed_dt_s
+            .unwrap_or(self.params.safety * stable);
         let centroid_m = if c.force_n > 0.0 {
             [c.moment_nm[1] / c.force_n, c.moment_nm[0] / c.force_n]
         } else {
@@ -467,7 +510,11 @@ impl Patch {
                 continue;
             }
             let n = self.contact.node(i);
-            let (local, bit) = if n < self.set_nodes { (n, 1) } else { (n - self.set_nodes, 2) };
+            let (local, bit) = if n < self.set_nodes {
+                (n, 1)
+            } else {
+                (n - self.set_nodes, 2)
+            };
             let p = self.plan_of[local] as usize;
             self.plan_flag[p] |= bit;
             self.plan_force[p] += f;
@@ -552,7 +599,10 @@ impl Patch {
 
     /// Volumetric strain and zz stress of hex `e` of set `set` (0: M1, 1: M2).
     pub fn element_state(&self, set: usize, e: usize) -> (f64, f64) {
-        (self.blocks[set].volumetric_strain(e), self.blocks[set].stress_zz(e))
+        (
+            self.blocks[set].volumetric_strain(e),
+            self.blocks[set].stress_zz(e),
+        )
     }
 
     /// Plan position (x, y) of the centroid of hex `e`, m.
@@ -572,13 +622,15 @@ impl Patch {
     }
 }
 
-
 /// The plate of a patch, its lower surface at `z_lower_m` above the patch origin.
 fn build_plate(config: &PlateConfig, base_m: f64, z_lower_m: f64) -> Result<Plate, SolverError> {
     let err = |e: crate::plate::PlateError| SolverError::Setup(format!("plate: {e}"));
     Ok(match config {
         // The rigid panel's mass belongs to the body that drives it: none here.
-        PlateConfig::Rigid => Plate::Rigid(RigidPlate::new([base_m * 1.001, base_m * 1.001], [0.0, 0.0], z_lower_m, 0.0).map_err(err)?),
+        PlateConfig::Rigid => Plate::Rigid(
+            RigidPlate::new([base_m * 1.001, base_m * 1.001], [0.0, 0.0], z_lower_m, 0.0)
+                .map_err(err)?,
+        ),
         PlateConfig::Elastic { mesh, material } => {
             let half = 0.5 * base_m;
             let [sx, sy] = mesh.size_m;
@@ -587,7 +639,8 @@ fn build_plate(config: &PlateConfig, base_m: f64, z_lower_m: f64) -> Result<Plat
                     "plate: size {sx} x {sy} m does not cover the {base_m} m base of the process surface"
                 )));
             }
-            let mut p = MindlinPlate::new(*mesh, *material, z_lower_m + 0.5 * material.thickness_m).map_err(err)?;
+            let mut p = MindlinPlate::new(*mesh, *material, z_lower_m + 0.5 * material.thickness_m)
+                .map_err(err)?;
             for n in mesh.corner_nodes() {
                 p.prescribe_velocity(n, 0.0).map_err(err)?;
             }

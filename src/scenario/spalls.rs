@@ -5,7 +5,6 @@ use serde::Serialize;
 pub use crate::geometry::{FacetId as FacetRef, FacetSet};
 pub use crate::spall::{SpallEvent, SpallTrigger};
 
-
 /// How stage 3 of the plan triggers its scheduled spalls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum PlanTrigger {

@@ -115,8 +115,9 @@ impl HexBlock {
                 )));
             }
             if kinematics == Kinematics::Column {
-                let cc = ColumnConstants::new(&x)
-                    .map_err(|err| SolverError::Setup(format!("block '{name}': element {e}: {err}")))?;
+                let cc = ColumnConstants::new(&x).map_err(|err| {
+                    SolverError::Setup(format!("block '{name}': element {e}: {err}"))
+                })?;
                 column.push(cc);
             }
             let l0 = hex8::characteristic_length(&x, vol);
@@ -245,16 +246,25 @@ impl HexBlock {
         time_s: f64,
         step: u64,
     ) -> Result<BlockStep, SolverError> {
-        let material = std::mem::replace(&mut self.material, Material::Rigid { density_kg_m3: 0.0 });
+        let material =
+            std::mem::replace(&mut self.material, Material::Rigid { density_kg_m3: 0.0 });
         let result = match (&material, self.kinematics) {
             (Material::Rigid { .. }, _) => Ok(BlockStep {
                 stable_dt_s: f64::INFINITY,
                 ..Default::default()
             }),
-            (Material::Foam(m), Kinematics::Column) => self.column_pass(m, nodes, dt_s, params, time_s, step),
-            (Material::Elastic(m), Kinematics::Column) => self.column_pass(m, nodes, dt_s, params, time_s, step),
-            (Material::Foam(m), Kinematics::General) => self.general_pass(m, nodes, dt_s, params, time_s, step),
-            (Material::Elastic(m), Kinematics::General) => self.general_pass(m, nodes, dt_s, params, time_s, step),
+            (Material::Foam(m), Kinematics::Column) => {
+                self.column_pass(m, nodes, dt_s, params, time_s, step)
+            }
+            (Material::Elastic(m), Kinematics::Column) => {
+                self.column_pass(m, nodes, dt_s, params, time_s, step)
+            }
+            (Material::Foam(m), Kinematics::General) => {
+                self.general_pass(m, nodes, dt_s, params, time_s, step)
+            }
+            (Material::Elastic(m), Kinematics::General) => {
+                self.general_pass(m, nodes, dt_s, params, time_s, step)
+            }
         };
         self.material = material;
         result
@@ -309,7 +319,9 @@ impl HexBlock {
             mat.update_stress_column(s, &k.rate, dt, eps_v);
             let d = k.rate;
             let work = 0.5
-                * ((old[0] + s[0]) * d[0] + 2.0 * (old[1] + s[1]) * d[1] + 2.0 * (old[2] + s[2]) * d[2])
+                * ((old[0] + s[0]) * d[0]
+                    + 2.0 * (old[1] + s[1]) * d[1]
+                    + 2.0 * (old[2] + s[2]) * d[2])
                 * vol
                 * dt;
             self.work_j[e] += work;
@@ -319,7 +331,8 @@ impl HexBlock {
             let l = vol.cbrt();
             let q = hex8::bulk_viscosity(rho, l, c, d[0], params.bulk_q1, params.bulk_q2);
             let total = [s[0] + a * d[0] - q, s[1] + a * d[1], s[2] + a * d[2]];
-            out.damping_j += (a * (d[0] * d[0] + 2.0 * d[1] * d[1] + 2.0 * d[2] * d[2]) - q * d[0]) * vol * dt;
+            out.damping_j +=
+                (a * (d[0] * d[0] + 2.0 * d[1] * d[1] + 2.0 * d[2] * d[2]) - q * d[0]) * vol * dt;
             column_force_into(cc, &k, &total, &mut f);
             for fi in f.iter_mut() {
                 *fi = -*fi;

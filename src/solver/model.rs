@@ -102,7 +102,11 @@ pub(crate) fn check_energy(
     let nonfinite = !energy.total_j().is_finite() || !err.is_finite();
     if nonfinite || (step > WARM_UP_STEPS && err > threshold) {
         return Err(SolverError::Unstable {
-            error_pct: if err.is_finite() { 100.0 * err } else { f64::INFINITY },
+            error_pct: if err.is_finite() {
+                100.0 * err
+            } else {
+                f64::INFINITY
+            },
             time_s,
             step,
             dt_s,
@@ -130,7 +134,9 @@ impl ExplicitSolver {
             stable = stable.min(s.stable_dt_s);
         }
         if !stable.is_finite() {
-            return Err(SolverError::Setup("the model has no deformable element".into()));
+            return Err(SolverError::Setup(
+                "the model has no deformable element".into(),
+            ));
         }
         let energy = EnergyAccount {
             kinetic_j: model.nodes.kinetic_energy(),
@@ -166,7 +172,13 @@ impl ExplicitSolver {
         nodes.clear_forces();
         let mut stable = f64::INFINITY;
         for b in &mut model.blocks {
-            let s = b.compute_forces(nodes, self.dt_prev_s, &self.params.element, self.time_s, self.steps)?;
+            let s = b.compute_forces(
+                nodes,
+                self.dt_prev_s,
+                &self.params.element,
+                self.time_s,
+                self.steps,
+            )?;
             self.energy.internal_j += s.internal_j;
             self.energy.hourglass_j += s.hourglass_j;
             self.energy.damping_j += s.damping_j;
@@ -181,7 +193,11 @@ impl ExplicitSolver {
         let v_before: Vec<[f64; 3]> = if model.loads.is_empty() {
             Vec::new()
         } else {
-            model.loads.iter().map(|&(n, _)| [nodes.vx[n], nodes.vy[n], nodes.vz[n]]).collect()
+            model
+                .loads
+                .iter()
+                .map(|&(n, _)| [nodes.vx[n], nodes.vy[n], nodes.vz[n]])
+                .collect()
         };
         let ns = integrate_nodes(nodes, dt, self.time_s, self.steps)?;
         for (k, &(n, f)) in model.loads.iter().enumerate() {
@@ -205,7 +221,10 @@ impl ExplicitSolver {
             dt,
             stable,
         )?;
-        self.dt_next_s = self.params.fixed_dt_s.unwrap_or(self.params.safety * stable);
+        self.dt_next_s = self
+            .params
+            .fixed_dt_s
+            .unwrap_or(self.params.safety * stable);
         Ok(StepReport {
             time_s: self.time_s,
             dt_s: dt,

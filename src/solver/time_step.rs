@@ -43,6 +43,10 @@ mod tests {
         let d0 = critical_step(0.02, 3162.0, 0.0);
         let d1 = critical_step(0.02, 3162.0, 0.2);
         // (sqrt(1.04) - 0.2) = 0.8198
-        assert!((d1 / d0 - 0.819_803_902_718_557).abs() < 1e-9, "ratio {}", d1 / d0);
+        assert!(
+            (d1 / d0 - 0.819_803_902_718_557).abs() < 1e-9,
+            "ratio {}",
+            d1 / d0
+        );
     }
 }

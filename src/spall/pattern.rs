@@ -5,7 +5,11 @@ use crate::geometry::{FacetId, FacetSet};
 use super::{SpallEvent, SpallTrigger};
 
 fn facet(set: FacetSet, layer: usize, quadrant: usize) -> FacetId {
-    FacetId { set, layer, quadrant }
+    FacetId {
+        set,
+        layer,
+        quadrant,
+    }
 }
 
 /// The kill groups in the order they spall, for `layers` active layers:
@@ -26,7 +30,10 @@ pub fn paper_pattern(layers: usize) -> Vec<Vec<FacetId>> {
     groups.push(vec![facet(FacetSet::M1, 1, 3)]);
     for k in 2..=layers {
         for q in 0..4 {
-            groups.push(vec![facet(FacetSet::M1, k, q), facet(FacetSet::M2, k - 1, q)]);
+            groups.push(vec![
+                facet(FacetSet::M1, k, q),
+                facet(FacetSet::M2, k - 1, q),
+            ]);
         }
     }
     groups
@@ -35,7 +42,9 @@ pub fn paper_pattern(layers: usize) -> Vec<Vec<FacetId>> {
 /// Depths of `count` events spread evenly over the penetration up to `target_m`:
 /// `target * i / count`, i = 1..count.
 pub fn even_depths(count: usize, target_m: f64) -> Vec<f64> {
-    (1..=count).map(|i| target_m * i as f64 / count as f64).collect()
+    (1..=count)
+        .map(|i| target_m * i as f64 / count as f64)
+        .collect()
 }
 
 /// Events killing the first `triggers.len()` groups of `pattern` at those triggers.
@@ -71,7 +80,12 @@ mod tests {
         assert_eq!(p.len(), 3 + 4 * 5);
         let names: Vec<String> = p[..6]
             .iter()
-            .map(|g| g.iter().map(|f| f.to_string()).collect::<Vec<_>>().join(" + "))
+            .map(|g| {
+                g.iter()
+                    .map(|f| f.to_string())
+                    .collect::<Vec<_>>()
+                    .join(" + ")
+            })
             .collect();
         assert_eq!(
             names,

@@ -138,13 +138,20 @@ pub fn bodies(i: &ImpactSpec) -> (BodySpec, BodySpec, ImpactGeometry) {
         velocity_m_s: i.ice.velocity_m_s,
         angular_velocity_rad_s: [0.0; 3],
     };
-    (ship, ice, ImpactGeometry { site_m: site, normal: n })
+    (
+        ship,
+        ice,
+        ImpactGeometry {
+            site_m: site,
+            normal: n,
+        },
+    )
 }
 
 /// The rigid-body driver of an impact scenario, stepping with `dt_s` at first.
 pub fn impact_driver(i: &ImpactSpec, dt_s: f64) -> anyhow::Result<RigidBodyDriver> {
     let (ship, ice, geom) = bodies(i);
-    let pair = RigidBodyPair::new(&ship, &ice, &geom, dt_s)
-        .map_err(|e| anyhow::anyhow!("impact: {e}"))?;
+    let pair =
+        RigidBodyPair::new(&ship, &ice, &geom, dt_s).map_err(|e| anyhow::anyhow!("impact: {e}"))?;
     Ok(RigidBodyDriver::new(pair, i.max_duration_s))
 }

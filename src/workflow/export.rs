@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::report::{
-    export_all, fill_pressure_map_names, EnergyReport, ExportContext, ModelReport, Report, ReportError,
-    Series, SeriesWriter, SpallRecord as ReportSpall, StageReport,
+    export_all, fill_pressure_map_names, EnergyReport, ExportContext, ModelReport, Report,
+    ReportError, Series, SeriesWriter, SpallRecord as ReportSpall, StageReport,
 };
 use crate::spall::SpallTrigger;
 
@@ -69,7 +69,11 @@ impl SampleSink for CsvSink {
 
 /// The report entry of a stage. `effective_mass_kg` (impact) gives the rebound energy of
 /// the relative motion after separation.
-pub fn stage_report(r: &StageResult, csv_name: &str, effective_mass_kg: Option<f64>) -> StageReport {
+pub fn stage_report(
+    r: &StageResult,
+    csv_name: &str,
+    effective_mass_kg: Option<f64>,
+) -> StageReport {
     let e = &r.energy;
     let rebound_j = match effective_mass_kg {
         Some(me) => {

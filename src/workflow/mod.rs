@@ -12,4 +12,6 @@ pub use export::{stage_report, write_report, CsvSink};
 pub use outcome::{NoProgress, Progress, RunOutcome, SummaryRow};
 pub use plan::{plan, PlanBounds};
 pub use run::run;
-pub use stage::{build_patch, run_stage, NoSink, SampleSink, StageEnd, StageResult, StageSpec, BASE_COLUMNS};
+pub use stage::{
+    build_patch, run_stage, NoSink, SampleSink, StageEnd, StageResult, StageSpec, BASE_COLUMNS,
+};

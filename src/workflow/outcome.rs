@@ -43,4 +43,3 @@ impl Progress for NoProgress {
     fn advance(&self, _: f64) {}
     fn stage_finished(&self, _: &str) {}
 }
-

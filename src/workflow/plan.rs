@@ -79,7 +79,11 @@ fn time_at_depth(h: &[(f64, f64)], depth: f64) -> Option<f64> {
     }
     let (t0, p0) = h[k - 1];
     let (t1, p1) = h[k];
-    Some(if p1 > p0 { t0 + (t1 - t0) * (depth - p0) / (p1 - p0) } else { t1 })
+    Some(if p1 > p0 {
+        t0 + (t1 - t0) * (depth - p0) / (p1 - p0)
+    } else {
+        t1
+    })
 }
 
 /// Spall times from the bounds' penetration histories: the target history
@@ -87,7 +91,10 @@ fn time_at_depth(h: &[(f64, f64)], depth: f64) -> Option<f64> {
 fn times_from_bounds(hard: &StageResult, soft: &StageResult, f: f64, depths: &[f64]) -> Vec<f64> {
     let h1 = penetration_history(hard);
     let h2 = penetration_history(soft);
-    let end = h1.last().map_or(0.0, |x| x.0).max(h2.last().map_or(0.0, |x| x.0));
+    let end = h1
+        .last()
+        .map_or(0.0, |x| x.0)
+        .max(h2.last().map_or(0.0, |x| x.0));
     let n = 4000;
     let target: Vec<(f64, f64)> = (0..=n)
         .map(|i| {
@@ -110,7 +117,11 @@ pub(crate) fn popov_report(s: &Scenario, stages: &[StageResult]) -> Option<Popov
     };
     let me = impact_effective_mass(s)?;
     let r = stages.last()?;
-    let (forces, hard, soft) = (r.series("force_n")?, r.series("hard_area_m2")?, r.series("soft_area_m2")?);
+    let (forces, hard, soft) = (
+        r.series("force_n")?,
+        r.series("hard_area_m2")?,
+        r.series("soft_area_m2")?,
+    );
     let areas: Vec<f64> = hard.iter().zip(&soft).map(|(h, s)| h + s).collect();
     let fit = fit_pressure_area(&areas, &forces)?;
     let k = pyramid_area_coefficient(s.process_surface.slope_deg.to_radians()).ok()?;
@@ -143,7 +154,9 @@ pub fn plan(
         bail!(
             "plan needs an impact scenario ([ship], [ice] and [impact]); {} is an indentation \
              test: use `icecrush-impact run`",
-            s.source.as_ref().map_or(s.name.clone(), |p| p.display().to_string())
+            s.source
+                .as_ref()
+                .map_or(s.name.clone(), |p| p.display().to_string())
         );
     }
     let layers = s.process_surface.layers;
@@ -205,7 +218,11 @@ pub fn plan(
         notes.push(format!(
             "Stage 3 schedule: {count} events at depths {} m ({} trigger), facet pattern of \
              the paper (top-layer M1 quadrants first, then M1 chunks with the M2 above).",
-            depths.iter().map(|d| format!("{d:.4}")).collect::<Vec<_>>().join(", "),
+            depths
+                .iter()
+                .map(|d| format!("{d:.4}"))
+                .collect::<Vec<_>>()
+                .join(", "),
             match s.plan.trigger {
                 PlanTrigger::Depth => "depth",
                 PlanTrigger::Time => "time",
@@ -250,7 +267,11 @@ fn adjust_schedule(
 ) -> ((Vec<SpallEvent>, Option<Vec<f64>>), f64) {
     let mut mismatch: f64 = 0.0;
     for (k, d) in depths.iter().enumerate() {
-        let actual = r.spalls.iter().find(|x| x.event == k).map(|x| x.penetration_m);
+        let actual = r
+            .spalls
+            .iter()
+            .find(|x| x.event == k)
+            .map(|x| x.penetration_m);
         mismatch = mismatch.max(match actual {
             Some(a) => (a - d).abs(),
             None => (d - r.max_penetration_m).abs().max(1e-9),

@@ -21,7 +21,8 @@ pub(crate) fn run_stage_of(
     progress: &dyn Progress,
     cancel: &AtomicBool,
 ) -> anyhow::Result<StageResult> {
-    let mut patch = build_patch(spec).with_context(|| format!("stage {}: building the model", spec.name))?;
+    let mut patch =
+        build_patch(spec).with_context(|| format!("stage {}: building the model", spec.name))?;
     let mut sink = CsvSink::new(out_dir.join(format!("{}.csv", spec.name)));
     let mut driver: Box<dyn PlateDriver> = match &s.kind {
         RunKind::Indentation(i) => Box::new(PrescribedMotion::new(i.rate_m_s, i.duration_s)),
@@ -69,19 +70,30 @@ pub(crate) fn finish_report(
 ) -> anyhow::Result<RunOutcome> {
     let me = impact_effective_mass(s);
     let complete = stages.iter().all(|r| r.end.is_complete());
-    let stop_reason = stages.iter().find(|r| !r.end.is_complete()).map(|r| format!("stage {}: {}", r.name, r.end.describe()));
-    let cancelled = stages.iter().any(|r| matches!(r.end, super::StageEnd::Cancelled { .. }));
+    let stop_reason = stages
+        .iter()
+        .find(|r| !r.end.is_complete())
+        .map(|r| format!("stage {}: {}", r.name, r.end.describe()));
+    let cancelled = stages
+        .iter()
+        .any(|r| matches!(r.end, super::StageEnd::Cancelled { .. }));
     let mut report = Report {
         scenario: s.name.clone(),
         kind: s.kind_name().to_string(),
-        stages: stages.iter().map(|r| stage_report(r, &format!("{}.csv", r.name), me)).collect(),
+        stages: stages
+            .iter()
+            .map(|r| stage_report(r, &format!("{}.csv", r.name), me))
+            .collect(),
         popov,
         model: model_report(stages),
         complete,
         stop_reason: stop_reason.clone(),
         notes,
     };
-    let text = s.source.as_ref().and_then(|p| std::fs::read_to_string(p).ok());
+    let text = s
+        .source
+        .as_ref()
+        .and_then(|p| std::fs::read_to_string(p).ok());
     write_report(out_dir, &mut report, stages, text.as_deref())
         .with_context(|| format!("writing the report into {}", out_dir.display()))?;
     Ok(RunOutcome {

@@ -65,9 +65,14 @@ impl SampleSink for NoSink {
 pub enum StageEnd {
     Finished(EndReason),
     /// The solver or the driver stopped the run; results up to `time_s` are kept.
-    Failed { message: String, time_s: f64 },
+    Failed {
+        message: String,
+        time_s: f64,
+    },
     /// The user interrupted the run (Ctrl-C).
-    Cancelled { time_s: f64 },
+    Cancelled {
+        time_s: f64,
+    },
 }
 
 impl StageEnd {
@@ -79,7 +84,9 @@ impl StageEnd {
         match self {
             StageEnd::Finished(r) => r.as_str().to_string(),
             StageEnd::Failed { message, .. } => format!("failed: {message}"),
-            StageEnd::Cancelled { time_s } => format!("interrupted by the user at t = {time_s:.4} s"),
+            StageEnd::Cancelled { time_s } => {
+                format!("interrupted by the user at t = {time_s:.4} s")
+            }
         }
     }
 }
@@ -148,7 +155,13 @@ impl StageResult {
     }
 }
 
-fn sample_row(patch: &mut Patch, driver: &dyn PlateDriver, dt: f64, balance: f64, row: &mut Vec<f64>) -> (f64, f64, f64, f64) {
+fn sample_row(
+    patch: &mut Patch,
+    driver: &dyn PlateDriver,
+    dt: f64,
+    balance: f64,
+    row: &mut Vec<f64>,
+) -> (f64, f64, f64, f64) {
     let s = patch.sample();
     let e = s.energy;
     row.clear();
@@ -173,7 +186,12 @@ fn sample_row(patch: &mut Patch, driver: &dyn PlateDriver, dt: f64, balance: f64
         balance,
     ]);
     driver.values_into(row);
-    (s.hard_area_m2, s.soft_area_m2, s.hard_force_n, s.soft_force_n)
+    (
+        s.hard_area_m2,
+        s.soft_area_m2,
+        s.hard_force_n,
+        s.soft_force_n,
+    )
 }
 
 /// Builds the patch of `spec` (errors here mean nothing ran).
@@ -250,7 +268,11 @@ pub fn run_stage(
     let mut hard_p_n = 0usize;
     let mut soft_p_sum = 0.0;
     let mut soft_p_n = 0usize;
-    let mut record = |patch: &mut Patch, driver: &dyn PlateDriver, dt: f64, r: &mut StageResult, row: &mut Vec<f64>| {
+    let mut record = |patch: &mut Patch,
+                      driver: &dyn PlateDriver,
+                      dt: f64,
+                      r: &mut StageResult,
+                      row: &mut Vec<f64>| {
         let bal = system_balance(patch, driver);
         let (ha, sa, hf, sf) = sample_row(patch, driver, dt, bal, row);
         r.max_hard_area_m2 = r.max_hard_area_m2.max(ha);
@@ -273,7 +295,9 @@ pub fn run_stage(
     let mut dt_sum = 0.0;
     loop {
         if cancel.load(Ordering::Relaxed) {
-            r.end = StageEnd::Cancelled { time_s: patch.time_s };
+            r.end = StageEnd::Cancelled {
+                time_s: patch.time_s,
+            };
             break;
         }
         let step = match patch.step(driver.plate_velocity()) {
@@ -345,7 +369,11 @@ pub fn run_stage(
     }
     r.time_s = patch.time_s;
     r.steps = patch.steps;
-    r.mean_dt_s = if patch.steps > 0 { dt_sum / patch.steps as f64 } else { 0.0 };
+    r.mean_dt_s = if patch.steps > 0 {
+        dt_sum / patch.steps as f64
+    } else {
+        0.0
+    };
     if !r.min_dt_s.is_finite() {
         r.min_dt_s = 0.0;
     }
@@ -353,8 +381,16 @@ pub fn run_stage(
     r.driver_final_kinetic_j = driver.kinetic_energy_j();
     r.balance_error = system_balance(&patch, driver);
     r.final_approach_speed_m_s = driver.approach_speed();
-    r.mean_hard_pressure_pa = if hard_p_n > 0 { hard_p_sum / hard_p_n as f64 } else { 0.0 };
-    r.mean_soft_pressure_pa = if soft_p_n > 0 { soft_p_sum / soft_p_n as f64 } else { 0.0 };
+    r.mean_hard_pressure_pa = if hard_p_n > 0 {
+        hard_p_sum / hard_p_n as f64
+    } else {
+        0.0
+    };
+    r.mean_soft_pressure_pa = if soft_p_n > 0 {
+        soft_p_sum / soft_p_n as f64
+    } else {
+        0.0
+    };
     r.spalls = patch.spall_records().to_vec();
     r.wall_time_s = wall.elapsed().as_secs_f64();
     progress.advance(patch.time_s);
