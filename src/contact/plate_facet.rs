@@ -39,6 +39,11 @@ pub struct PlateFacetContact {
     node: Vec<u32>,
     stiffness: Vec<f64>,
     point: Vec<SurfacePoint>,
+    /// Initial penetration ignored for each entry, m (LS-DYNA `IGNORE = 1`): a node that
+    /// becomes a contact node while already past the plate's surface (fresh ice exposed by
+    /// a spall under a penalty-penetrated plate) starts from there; the offset shrinks as
+    /// the node backs out and never grows.
+    offset: Vec<f64>,
     /// Contact force on each entry in the last pass, N (>= 0).
     force: Vec<f64>,
 }
@@ -49,8 +54,24 @@ impl PlateFacetContact {
             node: entries.iter().map(|e| e.node).collect(),
             stiffness: entries.iter().map(|e| e.stiffness_n_m).collect(),
             point: entries.iter().map(|e| e.point).collect(),
+            offset: vec![0.0; entries.len()],
             force: vec![0.0; entries.len()],
         }
+    }
+
+    /// Sets the ignored initial penetration of entry `i` (m, >= 0).
+    pub fn set_offset(&mut self, i: usize, offset_m: f64) {
+        self.offset[i] = offset_m.max(0.0);
+    }
+
+    /// The ignored initial penetration of entry `i`, m.
+    pub fn offset(&self, i: usize) -> f64 {
+        self.offset[i]
+    }
+
+    /// Penetration of entry `i` into the plate now (m, negative when apart).
+    pub fn penetration<P: CrushingPlate>(&self, i: usize, nodes: &NodeSet, plate: &P) -> f64 {
+        nodes.z[self.node[i] as usize] - plate.lower_surface_z_at(&self.point[i])
     }
 
     pub fn len(&self) -> usize {
@@ -82,13 +103,17 @@ impl PlateFacetContact {
         for i in 0..self.node.len() {
             let n = self.node[i] as usize;
             let p = &self.point[i];
-            let gap = plate.lower_surface_z_at(p) - nodes.z[n];
-            if gap >= 0.0 {
+            let depth = nodes.z[n] - plate.lower_surface_z_at(p);
+            let off = self.offset[i];
+            if off > 0.0 {
+                self.offset[i] = off.min(depth.max(0.0));
+            }
+            let d = depth - self.offset[i];
+            if d <= 0.0 {
                 self.force[i] = 0.0;
                 continue;
             }
             let k = self.stiffness[i];
-            let d = -gap;
             let f = k * d;
             self.force[i] = f;
             nodes.fz[n] -= f;

@@ -389,7 +389,23 @@ impl Patch {
                 });
             }
         }
-        self.contact = PlateFacetContact::new(&entries);
+        // Nodes already in contact keep their ignored penetration; fresh ones that start
+        // past the plate's surface (exposed by a spall) start from there.
+        let mut old_offset = vec![f64::NAN; total];
+        for i in 0..self.contact.len() {
+            old_offset[self.contact.node(i)] = self.contact.offset(i);
+        }
+        let mut contact = PlateFacetContact::new(&entries);
+        for i in 0..contact.len() {
+            let n = contact.node(i);
+            let off = if old_offset[n].is_nan() {
+                contact.penetration(i, &self.nodes, &self.plate)
+            } else {
+                old_offset[n]
+            };
+            contact.set_offset(i, off);
+        }
+        self.contact = contact;
         self.contact_dt_s = self.contact_dt();
     }
 

@@ -122,8 +122,16 @@ pub(crate) fn popov_report(s: &Scenario, stages: &[StageResult]) -> Option<Popov
         r.series("hard_area_m2")?,
         r.series("soft_area_m2")?,
     );
-    let areas: Vec<f64> = hard.iter().zip(&soft).map(|(h, s)| h + s).collect();
-    let fit = fit_pressure_area(&areas, &forces)?;
+    // The loading branch (up to the peak force) is the pressure-area law of the approach.
+    let t = r.series("time_s")?;
+    let n = t
+        .iter()
+        .take_while(|&&x| x <= r.time_of_peak_s)
+        .count()
+        .max(2)
+        .min(t.len());
+    let areas: Vec<f64> = hard.iter().zip(&soft).take(n).map(|(h, s)| h + s).collect();
+    let fit = fit_pressure_area(&areas, &forces[..n])?;
     let k = pyramid_area_coefficient(s.process_surface.slope_deg.to_radians()).ok()?;
     let v = i.closing_speed_m_s();
     let est = popov_estimate(me, v, fit.p0_pa, fit.ex, k).ok()?;

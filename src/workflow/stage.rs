@@ -216,12 +216,14 @@ pub fn run_stage(
     progress.stage_started(&spec.name, driver.end_time_s());
 
     let ke0_driver = driver.kinetic_energy_j();
+    // With rigid bodies the patch's external work is internal to the system (bodies +
+    // patch); the error is relative to the energy the bodies handed over.
     let system_balance = |patch: &Patch, driver: &dyn PlateDriver| -> f64 {
         let e = &patch.energy;
-        let initial = e.initial_j + ke0_driver;
-        let total = e.total_j() - e.external_work_j + driver.kinetic_energy_j();
         if ke0_driver > 0.0 {
-            (total - initial) / initial.abs().max(1e-30)
+            let total = e.total_j() + driver.kinetic_energy_j();
+            let initial = e.initial_j + ke0_driver;
+            (total - initial) / e.external_work_j.abs().max(1e-9 * initial)
         } else {
             e.balance_error()
         }
