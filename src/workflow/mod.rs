@@ -7,7 +7,7 @@ mod plan;
 mod run;
 mod stage;
 
-pub use build::{impact_driver, patch_config, stage_spec};
+pub use build::{bodies, impact_driver, patch_config, stage_spec};
 pub use export::{stage_report, write_report, CsvSink};
 pub use outcome::{NoProgress, Progress, RunOutcome, SummaryRow};
 pub use plan::{plan, PlanBounds};

@@ -1,0 +1,239 @@
+//! Ship / bergy-bit impacts: rigid bodies carrying the process-surface patch, checked against
+//! the prescribed-motion patch, momentum and energy conservation, a one-degree-of-freedom
+//! model and the rigid-body effective mass of an eccentric impact.
+
+use std::sync::atomic::AtomicBool;
+
+use icecrush::coupling::{effective_mass, PlateDriver, PrescribedMotion, RigidBodyDriver};
+use icecrush::scenario::{parse, RunKind, Scenario};
+use icecrush::workflow::{build_patch, impact_driver, run_stage, stage_spec, NoProgress, NoSink, StageResult};
+
+/// A small patch (about 1,500 hexahedra) and a rigid hull panel.
+fn scenario(ship_mass: f64, speed: f64, ice_mass: f64, site: Option<[f64; 3]>) -> Scenario {
+    let site = site.map_or(String::new(), |s| format!("site = [{}, {}, {}]", s[0], s[1], s[2]));
+    let text = format!(
+        r#"
+name = "impact test"
+[process_surface]
+shape = "pyramid"
+base = 1.0
+slope_deg = 20.0
+layers = 6
+layer_thickness = 0.05
+facet = "flat"
+element_size = 0.125
+elements_per_layer = 1
+[ice_material]
+density = 900.0
+youngs_modulus = 9.0e9
+damping = 0.1
+m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
+m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
+[plate]
+kind = "rigid"
+[ship]
+mass = {ship_mass:e}
+velocity = [{speed}, 0.0, 0.0]
+added_mass = 0.05
+[ice]
+mass = {ice_mass:e}
+velocity = [0.0, 0.0, 0.0]
+added_mass = 0.6
+dimensions = [8.0, 8.0, 6.0]
+[impact]
+normal = [-1.0, 0.0, 0.0]
+{site}
+max_duration = 0.5
+[solver]
+sample_interval = 0.0005
+"#
+    );
+    parse(&text, "impact-test.toml").unwrap_or_else(|e| panic!("test scenario invalid: {e}"))
+}
+
+fn impact(s: &Scenario) -> (StageResult, f64) {
+    let RunKind::Impact(i) = &s.kind else { unreachable!() };
+    let spec = stage_spec(s, "run", Vec::new()).unwrap();
+    let mut patch = build_patch(&spec).unwrap();
+    let mut driver: RigidBodyDriver = impact_driver(i, patch.next_dt()).unwrap();
+    patch.start_plate(driver.plate_velocity()).unwrap();
+    let r = run_stage(&spec, patch, &mut driver, &mut NoSink, &NoProgress, &AtomicBool::new(false));
+    assert!(r.end.is_complete(), "impact did not end: {}", r.end.describe());
+    let momentum = r.series("momentum_error").unwrap().into_iter().fold(0.0f64, f64::max);
+    (r, momentum)
+}
+
+fn prescribed(s: &Scenario, rate: f64, duration: f64) -> StageResult {
+    let spec = stage_spec(s, "run", Vec::new()).unwrap();
+    let mut patch = build_patch(&spec).unwrap();
+    let mut driver = PrescribedMotion::new(rate, duration);
+    patch.start_plate(driver.plate_velocity()).unwrap();
+    run_stage(&spec, patch, &mut driver, &mut NoSink, &NoProgress, &AtomicBool::new(false))
+}
+
+/// Linear interpolation of a sampled series at `t`.
+fn at(t: &[f64], v: &[f64], x: f64) -> f64 {
+    let k = t.iter().position(|&ti| ti >= x).unwrap_or(t.len() - 1).max(1);
+    let (t0, t1) = (t[k - 1], t[k]);
+    if t1 > t0 {
+        v[k - 1] + (v[k] - v[k - 1]) * (x - t0) / (t1 - t0)
+    } else {
+        v[k]
+    }
+}
+
+/// A very heavy ship hitting a very heavy ice mass keeps its speed: the patch sees the same
+/// motion as a prescribed-velocity run, and gives the same force history.
+#[test]
+fn heavy_central_impact_reproduces_prescribed_motion() {
+    let s = scenario(1.0e12, 1.0, 1.0e12, None);
+    let RunKind::Impact(i) = &s.kind else { unreachable!() };
+    let spec = stage_spec(&s, "run", Vec::new()).unwrap();
+    let mut patch = build_patch(&spec).unwrap();
+    let mut driver = impact_driver(i, patch.next_dt()).unwrap();
+    patch.start_plate(driver.plate_velocity()).unwrap();
+    // Stop both after 0.06 s (60 mm).
+    let spec_short = icecrush::workflow::StageSpec { ..spec.clone() };
+    struct Limited<'a>(&'a mut RigidBodyDriver, f64);
+    impl PlateDriver for Limited<'_> {
+        fn plate_velocity(&self) -> f64 {
+            self.0.plate_velocity()
+        }
+        fn penetration_m(&self) -> f64 {
+            self.0.penetration_m()
+        }
+        fn advance(&mut self, dt: f64, f: f64, c: [f64; 2]) -> Result<(), String> {
+            self.0.advance(dt, f, c)
+        }
+        fn finished(&self, t: f64, _f: f64) -> Option<icecrush::coupling::EndReason> {
+            (t >= self.1).then_some(icecrush::coupling::EndReason::DurationReached)
+        }
+        fn end_time_s(&self) -> f64 {
+            self.1
+        }
+    }
+    let mut limited = Limited(&mut driver, 0.06);
+    let a = run_stage(&spec_short, patch, &mut limited, &mut NoSink, &NoProgress, &AtomicBool::new(false));
+    let b = prescribed(&s, 1.0, 0.06);
+    let (ta, fa) = (a.series("time_s").unwrap(), a.series("force_n").unwrap());
+    let (tb, fb) = (b.series("time_s").unwrap(), b.series("force_n").unwrap());
+    let peak = b.peak_force_n;
+    assert!(peak > 1.0e6, "prescribed run peak {peak} N is too small to compare");
+    let mut worst: f64 = 0.0;
+    for (k, &t) in tb.iter().enumerate() {
+        if t < 0.01 {
+            continue; // the first contact of a coarse mesh is a few nodes
+        }
+        worst = worst.max((at(&ta, &fa, t) - fb[k]).abs() / peak);
+    }
+    eprintln!("heavy ship: force differs by up to {:.2} % of the peak {:.3} MN", 100.0 * worst, peak / 1e6);
+    assert!(
+        worst < 0.05,
+        "heavy-ship force differs from the prescribed run by up to {:.2} % of the peak {:.3} MN",
+        100.0 * worst,
+        peak / 1e6
+    );
+}
+
+/// Momentum of the two bodies (with added mass) is conserved and the energy of bodies plus
+/// patch balances.
+#[test]
+fn impact_conserves_momentum_and_energy() {
+    let s = scenario(1.0e6, 1.5, 2.0e5, None);
+    let (r, momentum) = impact(&s);
+    eprintln!("momentum error {momentum:.2e}, energy balance {:.3} %", 100.0 * r.balance_error);
+    assert!(momentum < 1e-3, "momentum error {:.3e} above 0.1 %", momentum);
+    assert!(
+        r.balance_error.abs() < 0.01,
+        "energy balance error {:.3} % above 1 %",
+        100.0 * r.balance_error
+    );
+    let worst = r.series("balance_error").unwrap().into_iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(worst < 0.01, "energy balance error reached {:.3} % during the impact", 100.0 * worst);
+}
+
+/// A central impact against a one-degree-of-freedom model: the effective mass decelerated by
+/// the patch's own quasi-static force-penetration curve (a slow prescribed run).
+#[test]
+fn central_impact_matches_one_dof_model() {
+    let s = scenario(1.0e6, 1.5, 2.0e5, None);
+    let RunKind::Impact(i) = &s.kind else { unreachable!() };
+    let (r, _) = impact(&s);
+    let (ship, ice, geom) = icecrush::workflow::bodies(i);
+    let me = effective_mass(&ship, &ice, &geom).unwrap();
+    let ke = 0.5 * me * 1.5 * 1.5;
+    // Quasi-static curve: 0.25 m/s is slow against the impact (1.5 m/s).
+    let depth = 1.3 * r.max_penetration_m;
+    let qs = prescribed(&s, 0.25, depth / 0.25);
+    let (d, f) = (qs.series("penetration_m").unwrap(), qs.series("force_n").unwrap());
+    // Energy absorbed along the curve until it matches the kinetic energy.
+    let mut work = 0.0;
+    let mut d_max = f64::NAN;
+    let mut f_max = f64::NAN;
+    for k in 1..d.len() {
+        let dw = 0.5 * (f[k] + f[k - 1]) * (d[k] - d[k - 1]);
+        if work + dw >= ke {
+            let frac = (ke - work) / dw;
+            d_max = d[k - 1] + frac * (d[k] - d[k - 1]);
+            f_max = f[k - 1] + frac * (f[k] - f[k - 1]);
+            break;
+        }
+        work += dw;
+    }
+    assert!(d_max.is_finite(), "the quasi-static run to {depth} m absorbed only {work} J of {ke} J");
+    let dp = (r.max_penetration_m - d_max) / d_max;
+    eprintln!(
+        "1-DOF: penetration {:.4} m vs {:.4} m, peak {:.3} MN vs {:.3} MN (Me {me:.0} kg)",
+        r.max_penetration_m,
+        d_max,
+        r.peak_force_n / 1e6,
+        f_max / 1e6
+    );
+    let df = (r.peak_force_n - f_max) / f_max;
+    assert!(
+        dp.abs() < 0.15,
+        "max penetration {:.4} m vs 1-DOF {:.4} m ({:+.1} %)",
+        r.max_penetration_m,
+        d_max,
+        100.0 * dp
+    );
+    assert!(
+        df.abs() < 0.15,
+        "peak force {:.3} MN vs 1-DOF {:.3} MN ({:+.1} %)",
+        r.peak_force_n / 1e6,
+        f_max / 1e6,
+        100.0 * df
+    );
+}
+
+/// An impact whose line of action misses the ice's centre of mass sets the ice spinning,
+/// penetrates less than the central one, and its effective mass (impulse over the change of
+/// the approach speed) matches the rigid-body formula.
+#[test]
+fn eccentric_impact_spins_the_ice_and_matches_effective_mass() {
+    let central = scenario(1.0e6, 1.5, 2.0e5, None);
+    let eccentric = scenario(1.0e6, 1.5, 2.0e5, Some([-2.8, 2.8, 0.0]));
+    let (rc, _) = impact(&central);
+    let (re, _) = impact(&eccentric);
+    let spin = re.series("ice_spin_rad_s").unwrap().into_iter().fold(0.0f64, f64::max);
+    let spin_c = rc.series("ice_spin_rad_s").unwrap().into_iter().fold(0.0f64, f64::max);
+    assert!(spin > 1e-3 && spin_c < 1e-9, "ice spin {spin:.3e} rad/s eccentric, {spin_c:.3e} central");
+    assert!(
+        re.max_penetration_m < rc.max_penetration_m,
+        "eccentric penetration {:.4} m not below central {:.4} m",
+        re.max_penetration_m,
+        rc.max_penetration_m
+    );
+    let RunKind::Impact(i) = &eccentric.kind else { unreachable!() };
+    let (ship, ice, geom) = icecrush::workflow::bodies(i);
+    let me = effective_mass(&ship, &ice, &geom).unwrap();
+    let measured = re.impulse_ns / (1.5 - re.final_approach_speed_m_s);
+    eprintln!(
+        "eccentric: spin {spin:.3e} rad/s, penetration {:.4} m vs central {:.4} m, Me {measured:.0} kg vs {me:.0} kg",
+        re.max_penetration_m, rc.max_penetration_m
+    );
+    assert!(
+        ((measured - me) / me).abs() < 0.05,
+        "effective mass from the impulse {measured:.0} kg vs formula {me:.0} kg"
+    );
+}
