@@ -1,0 +1,126 @@
+//! The three-stage plan: regression tests on the stage bounds of the bundled ship scenario,
+//! a faster ship penetrating deeper in every stage, and the report folder.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+use icecrush::report::{read_report, read_series_csv, Report};
+use icecrush::scenario::{load, parse};
+use icecrush::workflow::{plan, NoProgress};
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("icecrush-plan-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run_plan(s: &icecrush::scenario::Scenario, dir: &Path) -> Report {
+    let outcome = plan(s, dir, &NoProgress, &AtomicBool::new(false)).expect("plan runs");
+    assert!(outcome.complete, "plan incomplete: {:?}", outcome.stop_reason);
+    read_report(&dir.join("report.json")).expect("report.json parses")
+}
+
+/// Stage 1 (all hard) has the shortest duration and smallest penetration, stage 2 (M2 only)
+/// the longest and deepest, and the scheduled stage 3 lies between on both.
+fn check_ordering(r: &Report) {
+    let names: Vec<&str> = r.stages.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["all_hard", "m2_only", "scheduled"]);
+    let (a, b, c) = (&r.stages[0], &r.stages[1], &r.stages[2]);
+    for s in &r.stages {
+        assert!(s.complete, "stage {} incomplete: {}", s.name, s.end_reason);
+        assert!(s.energy.balance_error.abs() < 0.01, "stage {} energy balance {:.3} %", s.name, 100.0 * s.energy.balance_error);
+    }
+    assert!(
+        a.max_penetration_m < c.max_penetration_m && c.max_penetration_m < b.max_penetration_m,
+        "penetration all hard {:.4} < scheduled {:.4} < M2 only {:.4} m does not hold",
+        a.max_penetration_m,
+        c.max_penetration_m,
+        b.max_penetration_m
+    );
+    assert!(
+        a.duration_s < c.duration_s && c.duration_s < b.duration_s,
+        "duration all hard {:.4} < scheduled {:.4} < M2 only {:.4} s does not hold",
+        a.duration_s,
+        c.duration_s,
+        b.duration_s
+    );
+    assert!(
+        a.peak_force_n > b.peak_force_n,
+        "all-hard peak {:.3} MN not above the M2-only peak {:.3} MN",
+        a.peak_force_n / 1e6,
+        b.peak_force_n / 1e6
+    );
+    assert!(!c.spalls.is_empty(), "stage 3 had no spall");
+}
+
+#[test]
+fn bundled_ship_plan_orders_the_stages_and_writes_the_report() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let s = load(&root.join("scenarios/ship.toml")).expect("bundled ship.toml is valid");
+    let dir = out_dir("bundled");
+    let r = run_plan(&s, &dir);
+    check_ordering(&r);
+    eprintln!(
+        "bundled ship: penetration {:.4} / {:.4} / {:.4} m, duration {:.4} / {:.4} / {:.4} s",
+        r.stages[0].max_penetration_m,
+        r.stages[2].max_penetration_m,
+        r.stages[1].max_penetration_m,
+        r.stages[0].duration_s,
+        r.stages[2].duration_s,
+        r.stages[1].duration_s
+    );
+    assert!(r.complete);
+    let popov = r.popov.as_ref().expect("impact report has the Popov comparison");
+    assert!(popov.effective_mass_kg > 0.0 && popov.peak_force_n > 0.0 && popov.max_penetration_m > 0.0);
+    // The report folder: report.md, one CSV per stage with the documented columns, PNGs.
+    let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    assert!(md.contains("all_hard") && md.contains("Popov"), "report.md lacks the stage table or Popov");
+    for st in &r.stages {
+        let series = read_series_csv(&dir.join(&st.series_csv)).expect("stage CSV parses");
+        assert_eq!(&series.columns[..3], ["time_s", "force_n", "penetration_m"]);
+        assert!(series.len() > 50, "stage {} CSV has only {} rows", st.name, series.len());
+    }
+    for png in ["force_time.png", "penetration_time.png", "force_penetration.png", "contact_area.png"] {
+        let file = std::fs::File::open(dir.join(png)).unwrap_or_else(|e| panic!("{png}: {e}"));
+        let decoder = png::Decoder::new(std::io::BufReader::new(file));
+        let mut reader = decoder.read_info().expect("PNG header");
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).expect("PNG decodes");
+        let px = &buf[..info.buffer_size()];
+        let first = &px[..3];
+        let differing = px.chunks(3).filter(|c| c != &first).count();
+        assert!(
+            differing * 100 > px.len() / 3,
+            "{png}: only {differing} of {} pixels differ from the background",
+            px.len() / 3
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A faster ship penetrates deeper in every stage.
+#[test]
+fn faster_ship_penetrates_deeper_in_every_stage() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenarios/ship.toml")).unwrap();
+    // A coarser mesh keeps the two plans quick; the ordering is the point here.
+    let coarse = text.replace("element_size = 0.125", "element_size = 0.25");
+    assert_ne!(coarse, text, "ship.toml element_size line changed: update this test");
+    let slow = parse(&coarse, "ship-slow.toml").unwrap();
+    let fast_text = coarse.replace("velocity = [2.5, 0.0, 0.0]", "velocity = [3.0, 0.0, 0.0]");
+    assert_ne!(fast_text, coarse, "ship.toml velocity line changed: update this test");
+    let fast = parse(&fast_text, "ship-fast.toml").unwrap();
+    let rs = run_plan(&slow, &out_dir("slow"));
+    let rf = run_plan(&fast, &out_dir("fast"));
+    check_ordering(&rs);
+    check_ordering(&rf);
+    for (a, b) in rs.stages.iter().zip(&rf.stages) {
+        assert!(
+            b.max_penetration_m > a.max_penetration_m,
+            "stage {}: 3.0 m/s penetrates {:.4} m, not deeper than 2.5 m/s {:.4} m",
+            a.name,
+            b.max_penetration_m,
+            a.max_penetration_m
+        );
+    }
+}
