@@ -258,6 +258,14 @@ pub fn plan(
         schedule = next.0;
         third = run("scheduled", schedule.clone())?;
     }
+    let fired = third.spalls.len();
+    let scheduled = schedule.len();
+    if fired < scheduled {
+        notes.push(format!(
+            "Stage 3 reached {:.4} m: {fired} of the {scheduled} scheduled spall events happened              (set spalls.iterate to re-spread the schedule over the penetration reached).",
+            third.max_penetration_m
+        ));
+    }
     stages.push(third);
     let popov = popov_report(s, &stages);
     finish_report(s, out_dir, &stages, popov, notes)

@@ -1,0 +1,60 @@
+//! Runtime failures keep what was computed: a run made to blow up leaves a readable report
+//! marked incomplete, with the reason, and the CLI exits non-zero with one `error:` line.
+
+use std::process::Command;
+
+#[test]
+fn blown_up_run_leaves_a_readable_incomplete_report() {
+    let dir = std::env::temp_dir().join(format!("icecrush-blowup-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // The stable step of 0.02 m thick foam elements is about 5.7 us: force 20 us.
+    let scenario = r#"
+name = "blow-up"
+[process_surface]
+shape = "pyramid"
+base = 1.0
+slope_deg = 8.0
+layers = 2
+layer_thickness = 0.04
+facet = "flat"
+element_size = 0.25
+elements_per_layer = 2
+[ice_material]
+density = 900.0
+youngs_modulus = 9.0e9
+damping = 0.1
+m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
+m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
+[plate]
+kind = "rigid"
+[indentation]
+rate = 0.1
+duration = 0.05
+[solver]
+time_step = 2.0e-5
+"#;
+    let file = dir.join("blowup.toml");
+    std::fs::write(&file, scenario).unwrap();
+    let out = dir.join("out");
+    let res = Command::new(env!("CARGO_BIN_EXE_icecrush-impact"))
+        .args(["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&res.stderr);
+    assert_eq!(res.status.code(), Some(1), "exit code {:?}, stderr: {stderr}", res.status.code());
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(errors.len(), 1, "expected one error line, got: {stderr}");
+    assert!(errors[0].contains("time step") || errors[0].contains("unstable"), "error does not say why: {}", errors[0]);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report.json written")).expect("report.json parses");
+    assert_eq!(report["complete"], serde_json::Value::Bool(false), "report not marked incomplete");
+    assert!(report["stop_reason"].as_str().is_some_and(|r| !r.is_empty()), "no stop_reason");
+    let csv = std::fs::read_to_string(out.join("run.csv")).expect("run.csv written");
+    assert!(csv.starts_with("time_s,force_n,penetration_m"), "CSV header: {}", csv.lines().next().unwrap_or(""));
+    assert!(csv.lines().count() >= 2, "CSV holds no sample");
+    let md = std::fs::read_to_string(out.join("report.md")).expect("report.md written");
+    assert!(md.to_uppercase().contains("INCOMPLETE"), "report.md does not flag the run as incomplete");
+    let _ = std::fs::remove_dir_all(&dir);
+}
