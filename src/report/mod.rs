@@ -5,7 +5,7 @@
 //! - [`exporter`]: the [`Exporter`] trait, [`ExportContext`], [`export_all`].
 //! - [`json`], [`markdown`], [`plot`]: the exporters.
 //! - [`pressure_map`]: top-view contact-pressure maps.
-//! - [`popov`]: the Popov energy method and the pressure-area fit.
+//! - the Popov estimate itself lives in `crate::coupling::popov`; the report holds its figures.
 //! - [`atomic`]: crash-safe file writes.
 
 pub mod atomic;
@@ -16,7 +16,6 @@ pub mod font;
 pub mod json;
 pub mod markdown;
 pub mod plot;
-pub mod popov;
 pub mod pressure_map;
 pub mod types;
 
@@ -32,6 +31,5 @@ pub use markdown::{render_markdown, MarkdownExporter, REPORT_MD};
 pub use plot::{
     planned_plots, PlannedPlot, PlotExporter, PlotKind, FIGURE_SIZE, PANEL_FIGURE_SIZE,
 };
-pub use popov::{fit_pressure_area, pyramid_k_area, PressureAreaFit};
 pub use pressure_map::{fill_pressure_map_names, map_file_names, PressureMap};
 pub use types::{EnergyReport, ModelReport, PopovReport, Report, SpallRecord, StageReport};
