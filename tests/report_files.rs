@@ -207,14 +207,21 @@ fn report(series: &[(String, Series)], maps: &[PressureMap], complete: bool) -> 
                 }
             })
             .collect(),
-        popov: Some(PopovReport::predict(
-            2.2e5,
-            1.0e6,
-            3.0e6,
-            -0.1,
-            4.0 / 8f64.to_radians().tan().powi(2),
-            0.93,
-        )),
+        popov: Some({
+            let k = icecrush::coupling::pyramid_area_coefficient(8f64.to_radians()).unwrap();
+            let v = (2.0 * 1.0e6 / 2.2e5f64).sqrt();
+            let e = icecrush::coupling::popov_estimate(2.2e5, v, 3.0e6, -0.1, k).unwrap();
+            PopovReport {
+                effective_mass_kg: 2.2e5,
+                peak_force_n: e.peak_force_n,
+                max_penetration_m: e.max_penetration_m,
+                p0_pa: 3.0e6,
+                ex: -0.1,
+                k_area: k,
+                fit_r2: 0.93,
+                initial_kinetic_j: e.initial_kinetic_j,
+            }
+        }),
         model: ModelReport {
             hexahedra: 12_000,
             shells: 1024,
