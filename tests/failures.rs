@@ -38,23 +38,55 @@ time_step = 2.0e-5
     std::fs::write(&file, scenario).unwrap();
     let out = dir.join("out");
     let res = Command::new(env!("CARGO_BIN_EXE_icecrush-impact"))
-        .args(["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&res.stderr);
-    assert_eq!(res.status.code(), Some(1), "exit code {:?}, stderr: {stderr}", res.status.code());
+    assert_eq!(
+        res.status.code(),
+        Some(1),
+        "exit code {:?}, stderr: {stderr}",
+        res.status.code()
+    );
     assert!(!stderr.contains("panicked"), "panic: {stderr}");
     let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
     assert_eq!(errors.len(), 1, "expected one error line, got: {stderr}");
-    assert!(errors[0].contains("time step") || errors[0].contains("unstable"), "error does not say why: {}", errors[0]);
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report.json written")).expect("report.json parses");
-    assert_eq!(report["complete"], serde_json::Value::Bool(false), "report not marked incomplete");
-    assert!(report["stop_reason"].as_str().is_some_and(|r| !r.is_empty()), "no stop_reason");
+    assert!(
+        errors[0].contains("time step") || errors[0].contains("unstable"),
+        "error does not say why: {}",
+        errors[0]
+    );
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("report.json")).expect("report.json written"),
+    )
+    .expect("report.json parses");
+    assert_eq!(
+        report["complete"],
+        serde_json::Value::Bool(false),
+        "report not marked incomplete"
+    );
+    assert!(
+        report["stop_reason"]
+            .as_str()
+            .is_some_and(|r| !r.is_empty()),
+        "no stop_reason"
+    );
     let csv = std::fs::read_to_string(out.join("run.csv")).expect("run.csv written");
-    assert!(csv.starts_with("time_s,force_n,penetration_m"), "CSV header: {}", csv.lines().next().unwrap_or(""));
+    assert!(
+        csv.starts_with("time_s,force_n,penetration_m"),
+        "CSV header: {}",
+        csv.lines().next().unwrap_or("")
+    );
     assert!(csv.lines().count() >= 2, "CSV holds no sample");
     let md = std::fs::read_to_string(out.join("report.md")).expect("report.md written");
-    assert!(md.to_uppercase().contains("INCOMPLETE"), "report.md does not flag the run as incomplete");
+    assert!(
+        md.to_uppercase().contains("INCOMPLETE"),
+        "report.md does not flag the run as incomplete"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -6,11 +6,15 @@ use std::sync::atomic::AtomicBool;
 
 use icecrush::coupling::{effective_mass, PlateDriver, PrescribedMotion, RigidBodyDriver};
 use icecrush::scenario::{parse, RunKind, Scenario};
-use icecrush::workflow::{build_patch, impact_driver, run_stage, stage_spec, NoProgress, NoSink, StageResult};
+use icecrush::workflow::{
+    build_patch, impact_driver, run_stage, stage_spec, NoProgress, NoSink, StageResult,
+};
 
 /// A small patch (about 1,500 hexahedra) and a rigid hull panel.
 fn scenario(ship_mass: f64, speed: f64, ice_mass: f64, site: Option<[f64; 3]>) -> Scenario {
-    let site = site.map_or(String::new(), |s| format!("site = [{}, {}, {}]", s[0], s[1], s[2]));
+    let site = site.map_or(String::new(), |s| {
+        format!("site = [{}, {}, {}]", s[0], s[1], s[2])
+    });
     let text = format!(
         r#"
 name = "impact test"
@@ -52,14 +56,31 @@ sample_interval = 0.0005
 }
 
 fn impact(s: &Scenario) -> (StageResult, f64) {
-    let RunKind::Impact(i) = &s.kind else { unreachable!() };
+    let RunKind::Impact(i) = &s.kind else {
+        unreachable!()
+    };
     let spec = stage_spec(s, "run", Vec::new()).unwrap();
     let mut patch = build_patch(&spec).unwrap();
     let mut driver: RigidBodyDriver = impact_driver(i, patch.next_dt()).unwrap();
     patch.start_plate(driver.plate_velocity()).unwrap();
-    let r = run_stage(&spec, patch, &mut driver, &mut NoSink, &NoProgress, &AtomicBool::new(false));
-    assert!(r.end.is_complete(), "impact did not end: {}", r.end.describe());
-    let momentum = r.series("momentum_error").unwrap().into_iter().fold(0.0f64, f64::max);
+    let r = run_stage(
+        &spec,
+        patch,
+        &mut driver,
+        &mut NoSink,
+        &NoProgress,
+        &AtomicBool::new(false),
+    );
+    assert!(
+        r.end.is_complete(),
+        "impact did not end: {}",
+        r.end.describe()
+    );
+    let momentum = r
+        .series("momentum_error")
+        .unwrap()
+        .into_iter()
+        .fold(0.0f64, f64::max);
     (r, momentum)
 }
 
@@ -68,12 +89,23 @@ fn prescribed(s: &Scenario, rate: f64, duration: f64) -> StageResult {
     let mut patch = build_patch(&spec).unwrap();
     let mut driver = PrescribedMotion::new(rate, duration);
     patch.start_plate(driver.plate_velocity()).unwrap();
-    run_stage(&spec, patch, &mut driver, &mut NoSink, &NoProgress, &AtomicBool::new(false))
+    run_stage(
+        &spec,
+        patch,
+        &mut driver,
+        &mut NoSink,
+        &NoProgress,
+        &AtomicBool::new(false),
+    )
 }
 
 /// Linear interpolation of a sampled series at `t`.
 fn at(t: &[f64], v: &[f64], x: f64) -> f64 {
-    let k = t.iter().position(|&ti| ti >= x).unwrap_or(t.len() - 1).max(1);
+    let k = t
+        .iter()
+        .position(|&ti| ti >= x)
+        .unwrap_or(t.len() - 1)
+        .max(1);
     let (t0, t1) = (t[k - 1], t[k]);
     if t1 > t0 {
         v[k - 1] + (v[k] - v[k - 1]) * (x - t0) / (t1 - t0)
@@ -87,7 +119,9 @@ fn at(t: &[f64], v: &[f64], x: f64) -> f64 {
 #[test]
 fn heavy_central_impact_reproduces_prescribed_motion() {
     let s = scenario(1.0e12, 1.0, 1.0e12, None);
-    let RunKind::Impact(i) = &s.kind else { unreachable!() };
+    let RunKind::Impact(i) = &s.kind else {
+        unreachable!()
+    };
     let spec = stage_spec(&s, "run", Vec::new()).unwrap();
     let mut patch = build_patch(&spec).unwrap();
     let mut driver = impact_driver(i, patch.next_dt()).unwrap();
@@ -113,12 +147,22 @@ fn heavy_central_impact_reproduces_prescribed_motion() {
         }
     }
     let mut limited = Limited(&mut driver, 0.06);
-    let a = run_stage(&spec_short, patch, &mut limited, &mut NoSink, &NoProgress, &AtomicBool::new(false));
+    let a = run_stage(
+        &spec_short,
+        patch,
+        &mut limited,
+        &mut NoSink,
+        &NoProgress,
+        &AtomicBool::new(false),
+    );
     let b = prescribed(&s, 1.0, 0.06);
     let (ta, fa) = (a.series("time_s").unwrap(), a.series("force_n").unwrap());
     let (tb, fb) = (b.series("time_s").unwrap(), b.series("force_n").unwrap());
     let peak = b.peak_force_n;
-    assert!(peak > 1.0e6, "prescribed run peak {peak} N is too small to compare");
+    assert!(
+        peak > 1.0e6,
+        "prescribed run peak {peak} N is too small to compare"
+    );
     let mut worst: f64 = 0.0;
     for (k, &t) in tb.iter().enumerate() {
         if t < 0.01 {
@@ -126,7 +170,11 @@ fn heavy_central_impact_reproduces_prescribed_motion() {
         }
         worst = worst.max((at(&ta, &fa, t) - fb[k]).abs() / peak);
     }
-    eprintln!("heavy ship: force differs by up to {:.2} % of the peak {:.3} MN", 100.0 * worst, peak / 1e6);
+    eprintln!(
+        "heavy ship: force differs by up to {:.2} % of the peak {:.3} MN",
+        100.0 * worst,
+        peak / 1e6
+    );
     assert!(
         worst < 0.05,
         "heavy-ship force differs from the prescribed run by up to {:.2} % of the peak {:.3} MN",
@@ -141,15 +189,30 @@ fn heavy_central_impact_reproduces_prescribed_motion() {
 fn impact_conserves_momentum_and_energy() {
     let s = scenario(1.0e6, 1.5, 2.0e5, None);
     let (r, momentum) = impact(&s);
-    eprintln!("momentum error {momentum:.2e}, energy balance {:.3} %", 100.0 * r.balance_error);
-    assert!(momentum < 1e-3, "momentum error {:.3e} above 0.1 %", momentum);
+    eprintln!(
+        "momentum error {momentum:.2e}, energy balance {:.3} %",
+        100.0 * r.balance_error
+    );
+    assert!(
+        momentum < 1e-3,
+        "momentum error {:.3e} above 0.1 %",
+        momentum
+    );
     assert!(
         r.balance_error.abs() < 0.01,
         "energy balance error {:.3} % above 1 %",
         100.0 * r.balance_error
     );
-    let worst = r.series("balance_error").unwrap().into_iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    assert!(worst < 0.01, "energy balance error reached {:.3} % during the impact", 100.0 * worst);
+    let worst = r
+        .series("balance_error")
+        .unwrap()
+        .into_iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        worst < 0.01,
+        "energy balance error reached {:.3} % during the impact",
+        100.0 * worst
+    );
 }
 
 /// A central impact against a one-degree-of-freedom model: the effective mass decelerated by
@@ -157,7 +220,9 @@ fn impact_conserves_momentum_and_energy() {
 #[test]
 fn central_impact_matches_one_dof_model() {
     let s = scenario(1.0e6, 1.5, 2.0e5, None);
-    let RunKind::Impact(i) = &s.kind else { unreachable!() };
+    let RunKind::Impact(i) = &s.kind else {
+        unreachable!()
+    };
     let (r, _) = impact(&s);
     let (ship, ice, geom) = icecrush::workflow::bodies(i);
     let me = effective_mass(&ship, &ice, &geom).unwrap();
@@ -165,7 +230,10 @@ fn central_impact_matches_one_dof_model() {
     // Quasi-static curve: 0.25 m/s is slow against the impact (1.5 m/s).
     let depth = 1.3 * r.max_penetration_m;
     let qs = prescribed(&s, 0.25, depth / 0.25);
-    let (d, f) = (qs.series("penetration_m").unwrap(), qs.series("force_n").unwrap());
+    let (d, f) = (
+        qs.series("penetration_m").unwrap(),
+        qs.series("force_n").unwrap(),
+    );
     // Energy absorbed along the curve until it matches the kinetic energy.
     let mut work = 0.0;
     let mut d_max = f64::NAN;
@@ -180,7 +248,10 @@ fn central_impact_matches_one_dof_model() {
         }
         work += dw;
     }
-    assert!(d_max.is_finite(), "the quasi-static run to {depth} m absorbed only {work} J of {ke} J");
+    assert!(
+        d_max.is_finite(),
+        "the quasi-static run to {depth} m absorbed only {work} J of {ke} J"
+    );
     let dp = (r.max_penetration_m - d_max) / d_max;
     eprintln!(
         "1-DOF: penetration {:.4} m vs {:.4} m, peak {:.3} MN vs {:.3} MN (Me {me:.0} kg)",
@@ -215,16 +286,29 @@ fn eccentric_impact_spins_the_ice_and_matches_effective_mass() {
     let eccentric = scenario(1.0e6, 1.5, 2.0e5, Some([-2.8, 2.8, 0.0]));
     let (rc, _) = impact(&central);
     let (re, _) = impact(&eccentric);
-    let spin = re.series("ice_spin_rad_s").unwrap().into_iter().fold(0.0f64, f64::max);
-    let spin_c = rc.series("ice_spin_rad_s").unwrap().into_iter().fold(0.0f64, f64::max);
-    assert!(spin > 1e-3 && spin_c < 1e-9, "ice spin {spin:.3e} rad/s eccentric, {spin_c:.3e} central");
+    let spin = re
+        .series("ice_spin_rad_s")
+        .unwrap()
+        .into_iter()
+        .fold(0.0f64, f64::max);
+    let spin_c = rc
+        .series("ice_spin_rad_s")
+        .unwrap()
+        .into_iter()
+        .fold(0.0f64, f64::max);
+    assert!(
+        spin > 1e-3 && spin_c < 1e-9,
+        "ice spin {spin:.3e} rad/s eccentric, {spin_c:.3e} central"
+    );
     assert!(
         re.max_penetration_m < rc.max_penetration_m,
         "eccentric penetration {:.4} m not below central {:.4} m",
         re.max_penetration_m,
         rc.max_penetration_m
     );
-    let RunKind::Impact(i) = &eccentric.kind else { unreachable!() };
+    let RunKind::Impact(i) = &eccentric.kind else {
+        unreachable!()
+    };
     let (ship, ice, geom) = icecrush::workflow::bodies(i);
     let me = effective_mass(&ship, &ice, &geom).unwrap();
     let measured = re.impulse_ns / (1.5 - re.final_approach_speed_m_s);

@@ -16,7 +16,11 @@ fn out_dir(name: &str) -> PathBuf {
 
 fn run_plan(s: &icecrush::scenario::Scenario, dir: &Path) -> Report {
     let outcome = plan(s, dir, &NoProgress, &AtomicBool::new(false)).expect("plan runs");
-    assert!(outcome.complete, "plan incomplete: {:?}", outcome.stop_reason);
+    assert!(
+        outcome.complete,
+        "plan incomplete: {:?}",
+        outcome.stop_reason
+    );
     read_report(&dir.join("report.json")).expect("report.json parses")
 }
 
@@ -28,7 +32,12 @@ fn check_ordering(r: &Report) {
     let (a, b, c) = (&r.stages[0], &r.stages[1], &r.stages[2]);
     for s in &r.stages {
         assert!(s.complete, "stage {} incomplete: {}", s.name, s.end_reason);
-        assert!(s.energy.balance_error.abs() < 0.01, "stage {} energy balance {:.3} %", s.name, 100.0 * s.energy.balance_error);
+        assert!(
+            s.energy.balance_error.abs() < 0.01,
+            "stage {} energy balance {:.3} %",
+            s.name,
+            100.0 * s.energy.balance_error
+        );
     }
     assert!(
         a.max_penetration_m < c.max_penetration_m && c.max_penetration_m < b.max_penetration_m,
@@ -70,17 +79,35 @@ fn bundled_ship_plan_orders_the_stages_and_writes_the_report() {
         r.stages[1].duration_s
     );
     assert!(r.complete);
-    let popov = r.popov.as_ref().expect("impact report has the Popov comparison");
-    assert!(popov.effective_mass_kg > 0.0 && popov.peak_force_n > 0.0 && popov.max_penetration_m > 0.0);
+    let popov = r
+        .popov
+        .as_ref()
+        .expect("impact report has the Popov comparison");
+    assert!(
+        popov.effective_mass_kg > 0.0 && popov.peak_force_n > 0.0 && popov.max_penetration_m > 0.0
+    );
     // The report folder: report.md, one CSV per stage with the documented columns, PNGs.
     let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
-    assert!(md.contains("all_hard") && md.contains("Popov"), "report.md lacks the stage table or Popov");
+    assert!(
+        md.contains("all_hard") && md.contains("Popov"),
+        "report.md lacks the stage table or Popov"
+    );
     for st in &r.stages {
         let series = read_series_csv(&dir.join(&st.series_csv)).expect("stage CSV parses");
         assert_eq!(&series.columns[..3], ["time_s", "force_n", "penetration_m"]);
-        assert!(series.len() > 50, "stage {} CSV has only {} rows", st.name, series.len());
+        assert!(
+            series.len() > 50,
+            "stage {} CSV has only {} rows",
+            st.name,
+            series.len()
+        );
     }
-    for png in ["force_time.png", "penetration_time.png", "force_penetration.png", "contact_area.png"] {
+    for png in [
+        "force_time.png",
+        "penetration_time.png",
+        "force_penetration.png",
+        "contact_area.png",
+    ] {
         let file = std::fs::File::open(dir.join(png)).unwrap_or_else(|e| panic!("{png}: {e}"));
         let decoder = png::Decoder::new(std::io::BufReader::new(file));
         let mut reader = decoder.read_info().expect("PNG header");
@@ -105,10 +132,16 @@ fn faster_ship_penetrates_deeper_in_every_stage() {
     let text = std::fs::read_to_string(root.join("scenarios/ship.toml")).unwrap();
     // A coarser mesh keeps the two plans quick; the ordering is the point here.
     let coarse = text.replace("element_size = 0.125", "element_size = 0.25");
-    assert_ne!(coarse, text, "ship.toml element_size line changed: update this test");
+    assert_ne!(
+        coarse, text,
+        "ship.toml element_size line changed: update this test"
+    );
     let slow = parse(&coarse, "ship-slow.toml").unwrap();
     let fast_text = coarse.replace("velocity = [2.5, 0.0, 0.0]", "velocity = [3.0, 0.0, 0.0]");
-    assert_ne!(fast_text, coarse, "ship.toml velocity line changed: update this test");
+    assert_ne!(
+        fast_text, coarse,
+        "ship.toml velocity line changed: update this test"
+    );
     let fast = parse(&fast_text, "ship-fast.toml").unwrap();
     let rs = run_plan(&slow, &out_dir("slow"));
     let rf = run_plan(&fast, &out_dir("fast"));

@@ -33,6 +33,9 @@ pub const BASE_COLUMNS: &[&str] = &[
     "balance_error",
 ];
 
+/// Most pressure maps a stage keeps when their times are chosen as the run goes.
+pub const ADAPTIVE_MAPS: usize = 10;
+
 /// What a stage runs.
 #[derive(Debug, Clone)]
 pub struct StageSpec {
@@ -41,7 +44,9 @@ pub struct StageSpec {
     pub patch: PatchConfig,
     /// Time between samples of the series, s.
     pub sample_interval_s: f64,
-    /// Times of the top-view pressure maps, s.
+    /// Times of the top-view pressure maps, s. When empty (an impact, whose duration is not
+    /// known in advance), maps are taken at even intervals over the run, at most
+    /// [`ADAPTIVE_MAPS`] of them.
     pub map_times_s: Vec<f64>,
     /// Cells along each side of a pressure map.
     pub map_cells: usize,
@@ -264,6 +269,9 @@ pub fn run_stage(
     let mut map_times: Vec<f64> = spec.map_times_s.clone();
     map_times.sort_by(|a, b| a.total_cmp(b));
     let mut next_map = 0;
+    let adaptive = map_times.is_empty();
+    let mut adaptive_dt = 1.0e-3_f64.max(driver.end_time_s() / 2000.0);
+    let mut next_adaptive = 0.0;
     let interval = spec.sample_interval_s.max(0.0);
     let mut next_sample = 0.0;
     let mut hard_p_sum = 0.0;
@@ -351,9 +359,28 @@ pub fn run_stage(
                 next_sample += interval.max(1e-12);
             }
         }
-        while next_map < map_times.len() && t >= map_times[next_map] {
-            r.maps.push(patch.pressure_map(&spec.name, spec.map_cells));
-            next_map += 1;
+        if adaptive {
+            if t >= next_adaptive && r.contact_start_s.is_some() {
+                r.maps.push(patch.pressure_map(&spec.name, spec.map_cells));
+                next_adaptive = t + adaptive_dt;
+                if r.maps.len() > ADAPTIVE_MAPS {
+                    // Keep every other map and take them half as often.
+                    let kept: Vec<_> = r
+                        .maps
+                        .drain(..)
+                        .enumerate()
+                        .filter(|(k, _)| k % 2 == 0)
+                        .map(|(_, m)| m)
+                        .collect();
+                    r.maps = kept;
+                    adaptive_dt *= 2.0;
+                }
+            }
+        } else {
+            while next_map < map_times.len() && t >= map_times[next_map] {
+                r.maps.push(patch.pressure_map(&spec.name, spec.map_cells));
+                next_map += 1;
+            }
         }
         if last_progress.elapsed().as_millis() >= 100 {
             progress.advance(t);
