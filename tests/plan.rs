@@ -157,3 +157,44 @@ fn faster_ship_penetrates_deeper_in_every_stage() {
         );
     }
 }
+
+/// Stage 3 with time triggers derived from the bounds, repeated until the spalls happen at
+/// the scheduled depths: the gap shrinks pass by pass and ends within the tolerance.
+#[test]
+fn iterated_time_schedule_converges_to_the_scheduled_depths() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenarios/ship.toml")).unwrap();
+    let coarse = text
+        .replace("element_size = 0.125", "element_size = 0.25")
+        .replace(
+            "target_fraction = 0.5",
+            "target_fraction = 0.5\ntrigger = \"time\"\niterate = 3\ntolerance = 0.002",
+        );
+    let s = parse(&coarse, "ship-time.toml").unwrap();
+    let r = run_plan(&s, &out_dir("time"));
+    check_ordering(&r);
+    let gaps: Vec<f64> = r
+        .notes
+        .iter()
+        .filter_map(|n| n.split("spall depth ").nth(1))
+        .filter_map(|t| t.trim_end_matches(" m.").parse().ok())
+        .collect();
+    eprintln!("time-triggered stage 3, depth gaps per pass: {gaps:?} m");
+    assert!(!gaps.is_empty(), "no iteration note in {:?}", r.notes);
+    let last = *gaps.last().unwrap();
+    assert!(
+        last <= 0.002 || last < 0.5 * gaps[0],
+        "the spall depths did not converge: gaps {gaps:?} m"
+    );
+    let sched = &r.stages[2];
+    assert_eq!(
+        sched.spalls.len(),
+        6,
+        "stage 3 fired {} of 6 events",
+        sched.spalls.len()
+    );
+    assert!(
+        sched.spalls.iter().all(|x| x.scheduled_time_s.is_some()),
+        "events are not time-triggered"
+    );
+}

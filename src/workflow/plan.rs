@@ -272,8 +272,8 @@ pub fn plan(
 }
 
 /// The largest gap between scheduled and actual spall depths, and the schedule of the next
-/// pass: time triggers move to when this pass reached each depth; depth triggers that never
-/// fired are spread again over the penetration this pass reached.
+/// pass. Depths beyond the penetration this pass reached are spread again over it (98 %);
+/// time triggers move to when this pass reached each depth.
 #[allow(clippy::type_complexity)]
 fn adjust_schedule(
     r: &StageResult,
@@ -293,36 +293,28 @@ fn adjust_schedule(
             None => (d - r.max_penetration_m).abs().max(1e-9),
         });
     }
+    let reached = r.max_penetration_m;
+    let respread = depths.last().is_some_and(|&d| d > reached);
+    let new_depths = if respread {
+        even_depths(depths.len(), 0.98 * reached)
+    } else {
+        depths.to_vec()
+    };
     let hist = penetration_history(r);
-    match trigger {
-        PlanTrigger::Time => {
-            let next = schedule
-                .iter()
-                .zip(depths)
-                .map(|(e, &d)| SpallEvent {
-                    trigger: SpallTrigger::Time(time_at_depth(&hist, d).unwrap_or(r.time_s)),
-                    kill: e.kill.clone(),
-                })
-                .collect();
-            ((next, None), mismatch)
-        }
-        PlanTrigger::Depth => {
-            let unfired = depths.len() - r.spalls.len().min(depths.len());
-            if unfired == 0 {
-                return ((schedule.to_vec(), None), mismatch);
-            }
-            let new_depths = even_depths(depths.len(), r.max_penetration_m * 0.98);
-            let next = schedule
-                .iter()
-                .zip(&new_depths)
-                .map(|(e, &d)| SpallEvent {
-                    trigger: SpallTrigger::Depth(d),
-                    kill: e.kill.clone(),
-                })
-                .collect();
-            ((next, Some(new_depths)), mismatch)
-        }
-    }
+    let next = schedule
+        .iter()
+        .zip(&new_depths)
+        .map(|(e, &d)| SpallEvent {
+            trigger: match trigger {
+                PlanTrigger::Time => {
+                    SpallTrigger::Time(time_at_depth(&hist, d).unwrap_or(r.time_s))
+                }
+                PlanTrigger::Depth => SpallTrigger::Depth(d),
+            },
+            kill: e.kill.clone(),
+        })
+        .collect();
+    ((next, respread.then_some(new_depths)), mismatch)
 }
 
 #[cfg(test)]
