@@ -224,7 +224,7 @@ fn central_impact_matches_one_dof_model() {
         unreachable!()
     };
     let (r, _) = impact(&s);
-    let (ship, ice, geom) = icecrush::workflow::bodies(i);
+    let (ship, ice, geom) = icecrush::workflow::bodies(i).unwrap();
     let me = effective_mass(&ship, &ice, &geom).unwrap();
     let ke = 0.5 * me * 1.5 * 1.5;
     // Quasi-static curve: 0.25 m/s is slow against the impact (1.5 m/s).
@@ -309,7 +309,7 @@ fn eccentric_impact_spins_the_ice_and_matches_effective_mass() {
     let RunKind::Impact(i) = &eccentric.kind else {
         unreachable!()
     };
-    let (ship, ice, geom) = icecrush::workflow::bodies(i);
+    let (ship, ice, geom) = icecrush::workflow::bodies(i).unwrap();
     let me = effective_mass(&ship, &ice, &geom).unwrap();
     let measured = re.impulse_ns / (1.5 - re.final_approach_speed_m_s);
     eprintln!(
@@ -319,5 +319,47 @@ fn eccentric_impact_spins_the_ice_and_matches_effective_mass() {
     assert!(
         ((measured - me) / me).abs() < 0.05,
         "effective mass from the impulse {measured:.0} kg vs formula {me:.0} kg"
+    );
+}
+
+/// With the ship's position given and no site, the site is found with parry3d along the
+/// relative motion: head-on against the 8 m ice ellipsoid it is the ellipsoid's pole, so the
+/// impact equals the one with that site given.
+#[test]
+fn impact_site_found_from_the_shapes() {
+    let given = scenario(1.0e6, 1.5, 2.0e5, Some([-4.0, 0.0, 0.0]));
+    let text_found = {
+        let mut s = scenario(1.0e6, 1.5, 2.0e5, None);
+        let RunKind::Impact(i) = &mut s.kind else {
+            unreachable!()
+        };
+        i.ship.position_m = Some([-60.0, 0.0, 0.0]);
+        i.site_given = false;
+        s
+    };
+    let RunKind::Impact(i) = &text_found.kind else {
+        unreachable!()
+    };
+    let (_, _, geom) = icecrush::workflow::bodies(i).unwrap();
+    let err =
+        ((geom.site_m[0] + 4.0).powi(2) + geom.site_m[1].powi(2) + geom.site_m[2].powi(2)).sqrt();
+    assert!(
+        err < 1e-6,
+        "found site {:?}, expected [-4, 0, 0]",
+        geom.site_m
+    );
+    assert!(
+        (geom.normal[0] + 1.0).abs() < 1e-9,
+        "found normal {:?}, expected [-1, 0, 0]",
+        geom.normal
+    );
+    let (a, _) = impact(&given);
+    let (b, _) = impact(&text_found);
+    let d = (a.peak_force_n - b.peak_force_n).abs() / a.peak_force_n;
+    assert!(
+        d < 0.01,
+        "peak force {:.4} MN (site found) vs {:.4} MN (site given)",
+        b.peak_force_n / 1e6,
+        a.peak_force_n / 1e6
     );
 }

@@ -1,7 +1,9 @@
 //! From a validated scenario to the solver's configuration: the patch, the stage spec and
 //! the driver of the plate.
 
-use crate::coupling::{BodySpec, ImpactGeometry, RigidBodyDriver, RigidBodyPair};
+use crate::coupling::{
+    find_impact_site, BodySpec, IceShape, ImpactGeometry, RigidBodyDriver, RigidBodyPair, ShipShape,
+};
 use crate::geometry::{FacetShape as GeomFacet, PyramidParams};
 use crate::material::{CrushableFoam, YieldCurve};
 use crate::patch::{PatchConfig, PlateConfig};
@@ -108,10 +110,15 @@ fn unit(v: [f64; 3]) -> [f64; 3] {
     [v[0] / n, v[1] / n, v[2] / n]
 }
 
-/// The ship and ice bodies of an impact and the site, in rigid-body terms. The ship's
-/// centre of mass defaults to half its length behind the site along the normal, so the
-/// hull panel starts touching the apex of the patch.
-pub fn bodies(i: &ImpactSpec) -> (BodySpec, BodySpec, ImpactGeometry) {
+/// The ship and ice bodies of an impact and the site, in rigid-body terms.
+///
+/// - With the site given, or with no ship position: the ship's centre of mass goes half its
+///   length behind the site along the normal (unless given), so the hull panel starts
+///   touching the apex of the patch.
+/// - With a ship position and no site: the site is found with parry3d, casting the ice
+///   (ellipsoid or box) along the relative motion against the ship's box; the bodies start at
+///   the moment of first contact and the normal is the ice's surface normal there.
+pub fn bodies(i: &ImpactSpec) -> anyhow::Result<(BodySpec, BodySpec, ImpactGeometry)> {
     let n = unit(i.normal);
     let site = i.site_m;
     let half_length = 0.5 * i.ship.dimensions_m[0];
@@ -138,19 +145,38 @@ pub fn bodies(i: &ImpactSpec) -> (BodySpec, BodySpec, ImpactGeometry) {
         velocity_m_s: i.ice.velocity_m_s,
         angular_velocity_rad_s: [0.0; 3],
     };
-    (
+    if i.ship.position_m.is_some() && !i.site_given {
+        let ship_shape = ShipShape::Cuboid {
+            dims_m: i.ship.dimensions_m,
+        };
+        let ice_shape = match i.ice.shape {
+            scenario::IceShape::Ellipsoid => IceShape::Ellipsoid {
+                extents_m: i.ice.dimensions_m,
+            },
+            scenario::IceShape::Box => IceShape::Cuboid {
+                dims_m: i.ice.dimensions_m,
+            },
+        };
+        let found = find_impact_site(&ship, &ship_shape, &ice, &ice_shape, 1.0e4).map_err(|e| {
+            anyhow::anyhow!(
+                "impact: finding the impact site from ship.position and the shapes: {e}"
+            )
+        })?;
+        return Ok((found.ship, found.ice, found.geometry));
+    }
+    Ok((
         ship,
         ice,
         ImpactGeometry {
             site_m: site,
             normal: n,
         },
-    )
+    ))
 }
 
 /// The rigid-body driver of an impact scenario, stepping with `dt_s` at first.
 pub fn impact_driver(i: &ImpactSpec, dt_s: f64) -> anyhow::Result<RigidBodyDriver> {
-    let (ship, ice, geom) = bodies(i);
+    let (ship, ice, geom) = bodies(i)?;
     let pair =
         RigidBodyPair::new(&ship, &ice, &geom, dt_s).map_err(|e| anyhow::anyhow!("impact: {e}"))?;
     Ok(RigidBodyDriver::new(pair, i.max_duration_s))

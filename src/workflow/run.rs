@@ -41,7 +41,7 @@ pub(crate) fn run_stage_of(
 pub(crate) fn impact_effective_mass(s: &Scenario) -> Option<f64> {
     match &s.kind {
         RunKind::Impact(i) => {
-            let (ship, ice, geom) = bodies(i);
+            let (ship, ice, geom) = bodies(i).ok()?;
             effective_mass(&ship, &ice, &geom).ok()
         }
         RunKind::Indentation(_) => None,
