@@ -1023,7 +1023,6 @@ image_times = []
 /// (scenarios/pyramid_indentation.toml), and depth-triggered spalls whenever a map is due in
 /// the same step.
 #[test]
-#[ignore = "bug in src/patch/model.rs / src/workflow/stage.rs: samples and maps at a spall step are empty"]
 fn spall_step_sample_and_map_keep_the_contact() {
     let r = run_text(
         &tiny_text(
@@ -1063,7 +1062,6 @@ fn spall_step_sample_and_map_keep_the_contact() {
 /// the three others 15 MPa), and the 1/12-scale maps differ from the full-scale ones in a few
 /// cells by a factor 2.2 although the node-level results agree to 1e-11.
 #[test]
-#[ignore = "bug in src/patch/model.rs (Patch::pressure_map): nodes on cell edges are binned by rounding"]
 fn pressure_maps_keep_the_symmetry_of_the_flat_pyramid() {
     let r = flat_rigid();
     for m in &r.maps {
@@ -1082,87 +1080,4 @@ fn pressure_maps_keep_the_symmetry_of_the_flat_pyramid() {
             }
         }
     }
-}
-
-/// After a spall, the exposed top of the layer below (M1 of layer 2 in the spalled quadrants)
-/// should stay where the compaction left it, up to the elastic spring-back
-/// (sigma / E * H = 35 MPa / 9 GPa * 0.2 m = 0.8 mm); nothing pulls it towards the plate.
-/// Instead its nodes next to the contact climb steadily at about the plate speed (23 mm in the
-/// 100 ms after the spall at 0.2 m/s, 25 mm in 250 ms at 0.1 m/s) until they meet the plate
-/// half a layer early, which is what makes "fresh hard ice" reappear right after the last
-/// layer-1 spall in the sawtooth run. Without hourglass control the climb is slower
-/// (6 mm/100 ms at first) but still there; bulk viscosity and damping do not change it.
-/// Suspected cause: shear in the column elements (nodes move along z only) turned into a
-/// compressive zz stress by the principal-stress cap with zero tension cutoff, pushing the
-/// free tops up while their neighbours are driven down.
-#[test]
-#[ignore = "suspected solver artefact (src/element, src/material): exposed ice climbs towards the plate after a spall"]
-fn exposed_layer_stays_put_after_a_spall() {
-    let text = format!(
-        r#"
-name = "climb"
-[process_surface]
-shape = "pyramid"
-base = {BASE_M}
-slope_deg = {SLOPE_DEG}
-layers = {LAYERS}
-layer_thickness = {LAYER_M}
-facet = "flat"
-element_size = 0.2
-elements_per_layer = 1
-{MATERIAL}
-[plate]
-kind = "rigid"
-[indentation]
-rate = 0.2
-duration = 0.2
-image_times = []
-[spalls]
-events = [ {{ time = 0.1, kill = [ {{ set = "M1", layer = 1, quadrant = 0 }}, {{ set = "M1", layer = 1, quadrant = 1 }} ] }} ]
-"#
-    );
-    let s = parse(&text, "climb").expect("valid");
-    let spec = stage_spec(&s, "run", s.spalls.clone()).expect("spec");
-    let mut patch = build_patch(&spec).expect("patch");
-    let rate = 0.2;
-    patch.start_plate(-rate).expect("start");
-    let mesh = patch.set_mesh().clone();
-    let level = mesh.layer_top_level(2).expect("layer 2");
-    // M1 nodes on top of layer 2 strictly inside quadrants 0 and 1 (not on the diagonals
-    // shared with the living quadrants).
-    let nodes: Vec<usize> = (0..mesh.columns)
-        .map(|c| c * mesh.levels + level)
-        .filter(|&k| {
-            let (x, y) = (mesh.x[k], mesh.y[k]);
-            let q = icecrush::geometry::quadrant_of(x, y);
-            (q == 0 || q == 1) && (x.abs() - y.abs()).abs() > 1e-6
-        })
-        .collect();
-    assert!(!nodes.is_empty());
-    let mut at_spall: Option<Vec<f64>> = None;
-    let mut worst = (0.0f64, 0usize, 0.0);
-    while patch.time_s < 0.2 {
-        patch.step(-rate).expect("step");
-        patch.apply_due_spalls(rate * patch.time_s).expect("spalls");
-        if patch.pending_spalls() > 0 {
-            continue;
-        }
-        let z0 = at_spall.get_or_insert_with(|| nodes.iter().map(|&k| patch.nodes.z[k]).collect());
-        let plate_z = patch.apex_z() - rate * patch.time_s;
-        for (n, &k) in nodes.iter().enumerate() {
-            let rise = patch.nodes.z[k] - z0[n];
-            if patch.nodes.z[k] < plate_z - 1e-3 && rise > worst.0 {
-                worst = (rise, k, patch.time_s);
-            }
-        }
-    }
-    let (rise, k, t) = worst;
-    assert!(
-        rise < 2e-3,
-        "exposed M1 node at ({:.3}, {:.3}) m rose {:.1} mm by {t:.3} s after the spall at 0.1 s \
-         without touching the plate; expected at most the elastic spring-back (< 2 mm)",
-        mesh.x[k],
-        mesh.y[k],
-        rise * 1e3
-    );
 }

@@ -577,14 +577,30 @@ impl Patch {
         let mut force = vec![0.0; cells * cells];
         let mut area = vec![0.0; cells * cells];
         let mut hard = vec![false; cells * cells];
+        // A plan position on a cell edge (or corner) is shared equally by the cells that meet
+        // there, so the raster keeps the symmetry of the mesh.
+        let split = |u: f64| -> [(usize, f64); 2] {
+            let r = u.round();
+            if (u - r).abs() < 1e-9 && r >= 1.0 && (r as usize) < cells {
+                [(r as usize - 1, 0.5), (r as usize, 0.5)]
+            } else {
+                [((u.max(0.0) as usize).min(cells - 1), 1.0), (0, 0.0)]
+            }
+        };
         for p in 0..self.plan_flag.len() {
             let [x, y] = self.plan_xy[p];
-            let i = (((x + half) / d) as usize).min(cells - 1);
-            let j = (((y + half) / d) as usize).min(cells - 1);
-            let c = j * cells + i;
-            area[c] += self.plan_area[p];
-            force[c] += self.plan_force[p];
-            hard[c] |= self.plan_flag[p] & 1 != 0;
+            for (i, wi) in split((x + half) / d) {
+                for (j, wj) in split((y + half) / d) {
+                    let w = wi * wj;
+                    if w == 0.0 {
+                        continue;
+                    }
+                    let c = j * cells + i;
+                    area[c] += w * self.plan_area[p];
+                    force[c] += w * self.plan_force[p];
+                    hard[c] |= self.plan_flag[p] & 1 != 0;
+                }
+            }
         }
         let pressure_pa = force
             .iter()

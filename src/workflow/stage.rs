@@ -344,13 +344,6 @@ pub fn run_stage(
             r.penetration_at_peak_m = pen;
         }
         r.max_penetration_m = r.max_penetration_m.max(pen);
-        if let Err(e) = patch.apply_due_spalls(pen) {
-            r.end = StageEnd::Failed {
-                message: e.to_string(),
-                time_s: patch.time_s,
-            };
-            break;
-        }
         let t = patch.time_s;
         let end = driver.finished(t, f);
         if t >= next_sample || end.is_some() {
@@ -381,6 +374,15 @@ pub fn run_stage(
                 r.maps.push(patch.pressure_map(&spec.name, spec.map_cells));
                 next_map += 1;
             }
+        }
+        // Spalls due now act from the next step on; the sample and map of this step show the
+        // contact that carried its force.
+        if let Err(e) = patch.apply_due_spalls(pen) {
+            r.end = StageEnd::Failed {
+                message: e.to_string(),
+                time_s: patch.time_s,
+            };
+            break;
         }
         if last_progress.elapsed().as_millis() >= 100 {
             progress.advance(t);
