@@ -155,8 +155,8 @@ fn check_rejects_broken_scenarios_naming_the_key() {
         (
             "coarse",
             &ship,
-            "element_size = 0.1 ",
-            "element_size = 0.5 ",
+            "element_size = 0.125 ",
+            "element_size = 0.9 ",
             &["process_surface.element_size", "too coarse"],
         ),
         (
