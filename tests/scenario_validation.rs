@@ -179,8 +179,8 @@ fn bundled_pyramid_indentation_is_the_papers_test() {
                 (p.thickness_m, p.density_kg_m3, p.poisson),
                 (0.6, 2000.0, 0.3)
             );
-            // Default mesh: about the facet element size, 3.2 / 0.03 = 106.7 -> 107.
-            assert_eq!(p.elements, [107, 107]);
+            // The paper's plate mesh: 80 x 80 = 6,400 shells.
+            assert_eq!(p.elements, [80, 80]);
         }
         other => panic!("elastic plate expected, got {other:?}"),
     }
@@ -206,7 +206,7 @@ fn bundled_ship_is_a_head_on_impact_plan() {
     assert!(matches!(s.plate, PlateSpec::Rigid(_)));
     assert_eq!(
         s.plate.size_m(),
-        [1.5, 1.5],
+        [2.0, 2.0],
         "rigid plate defaults to the base"
     );
     assert_eq!((s.plan.count, s.plan.target_fraction), (6, 0.5));
@@ -295,12 +295,28 @@ fn interface_impact_example_is_valid() {
     assert_eq!(imp.ship.inertia_kg_m2, expected);
 }
 
+/// Hull friction is not modelled: asking for it is an error naming the key, not ignored.
+#[test]
+fn hull_friction_is_refused_not_dropped() {
+    let text = edit(
+        INTERFACE_IMPACT,
+        "normal = [-1.0, 0.0, 0.0]",
+        "normal = [-1.0, 0.0, 0.0]\nfriction = 0.1",
+    );
+    let e = scenario::parse(&text, "test.toml").expect_err("friction > 0 must be refused");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("impact.friction") && msg.contains("not modelled"),
+        "message: {msg}"
+    );
+}
+
 #[test]
 fn normal_is_normalised_and_optional_keys_are_read() {
     let text = edit(
         INTERFACE_IMPACT,
         "normal = [-1.0, 0.0, 0.0]",
-        "normal = [-3.0, 0.0, 4.0]\nsite = [-4.0, 0.0, 0.0]\nmax_duration = 1.5\nfriction = 0.1",
+        "normal = [-3.0, 0.0, 4.0]\nsite = [-4.0, 0.0, 0.0]\nmax_duration = 1.5\nfriction = 0.0",
     );
     let text = edit(
         &text,
@@ -317,7 +333,7 @@ fn normal_is_normalised_and_optional_keys_are_read() {
         "normal {n:?} vs [-0.6, 0, 0.8]"
     );
     assert!(imp.site_given && imp.site_m == [-4.0, 0.0, 0.0]);
-    assert_eq!((imp.max_duration_s, imp.friction), (1.5, 0.1));
+    assert_eq!((imp.max_duration_s, imp.friction), (1.5, 0.0));
     // closing = -(v . n) = -(3 * -0.6 + -1 * 0.8) = 2.6
     assert!((imp.closing_speed_m_s() - 2.6).abs() < 1e-12);
 }
