@@ -90,3 +90,75 @@ time_step = 2.0e-5
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `output.plots = false` is honoured (no PNG), and `solver.threads` runs the job on a pool
+/// of that size: nothing a user asks for is dropped.
+#[test]
+fn plots_off_and_thread_count_are_honoured() {
+    let dir = std::env::temp_dir().join(format!("icecrush-noplots-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = r#"
+name = "no plots"
+[process_surface]
+shape = "pyramid"
+base = 1.0
+slope_deg = 8.0
+layers = 2
+layer_thickness = 0.04
+facet = "flat"
+element_size = 0.25
+elements_per_layer = 1
+[ice_material]
+density = 900.0
+youngs_modulus = 9.0e9
+damping = 0.1
+m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
+m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
+[plate]
+kind = "rigid"
+[indentation]
+rate = 0.5
+duration = 0.02
+[solver]
+threads = 1
+[output]
+plots = false
+"#;
+    let file = dir.join("noplots.toml");
+    std::fs::write(&file, scenario).unwrap();
+    let out = dir.join("out");
+    let res = Command::new(env!("CARGO_BIN_EXE_icecrush-impact"))
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        res.status.success(),
+        "run failed: {}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    let pngs: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "png"))
+        .collect();
+    assert!(
+        pngs.is_empty(),
+        "plots = false still wrote {} PNGs",
+        pngs.len()
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(
+        report["model"]["threads"],
+        serde_json::json!(1),
+        "threads in the report: {}",
+        report["model"]["threads"]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -45,10 +45,19 @@ pub fn default_exporters() -> Vec<Box<dyn Exporter>> {
 /// if one fails (so a plot error still leaves report.json and report.md); the first
 /// error is returned in that case.
 pub fn export_all(ctx: &ExportContext, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    export_with(&default_exporters(), ctx, dir)
+}
+
+/// [`export_all`] with a chosen list of exporters (e.g. without plots).
+pub fn export_with(
+    exporters: &[Box<dyn Exporter>],
+    ctx: &ExportContext,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, ReportError> {
     fs::create_dir_all(dir).map_err(|e| ReportError::io("create the folder", dir, e))?;
     let mut written = Vec::new();
     let mut first_err = None;
-    for ex in default_exporters() {
+    for ex in exporters {
         match ex.export(ctx, dir) {
             Ok(mut files) => written.append(&mut files),
             Err(e) => {

@@ -25,7 +25,7 @@ pub use csv::{
     SeriesWriter, REQUIRED_COLUMNS,
 };
 pub use error::ReportError;
-pub use exporter::{default_exporters, export_all, ExportContext, Exporter};
+pub use exporter::{default_exporters, export_all, export_with, ExportContext, Exporter};
 pub use json::{read_report, report_to_json, JsonExporter, REPORT_JSON};
 pub use markdown::{render_markdown, MarkdownExporter, REPORT_MD};
 pub use plot::{

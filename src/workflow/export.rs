@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::report::{
-    export_all, fill_pressure_map_names, EnergyReport, ExportContext, ModelReport, Report,
-    ReportError, Series, SeriesWriter, SpallRecord as ReportSpall, StageReport,
+    default_exporters, export_with, fill_pressure_map_names, EnergyReport, ExportContext, Exporter,
+    JsonExporter, MarkdownExporter, ModelReport, Report, ReportError, Series, SeriesWriter,
+    SpallRecord as ReportSpall, StageReport,
 };
 use crate::spall::SpallTrigger;
 
@@ -142,12 +143,13 @@ pub fn model_report(stages: &[StageResult]) -> ModelReport {
     }
 }
 
-/// Writes report.json, report.md and the plots of `report` into `dir`.
+/// Writes report.json, report.md and (with `plots`) the PNG plots of `report` into `dir`.
 pub fn write_report(
     dir: &Path,
     report: &mut Report,
     stages: &[StageResult],
     scenario_text: Option<&str>,
+    plots: bool,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut series = Vec::with_capacity(stages.len());
     for s in stages {
@@ -166,5 +168,10 @@ pub fn write_report(
         maps: &maps,
         scenario_text,
     };
-    export_all(&ctx, dir)
+    let exporters: Vec<Box<dyn Exporter>> = if plots {
+        default_exporters()
+    } else {
+        vec![Box::new(JsonExporter), Box::new(MarkdownExporter)]
+    };
+    export_with(&exporters, &ctx, dir)
 }

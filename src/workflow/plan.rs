@@ -158,6 +158,15 @@ pub fn plan(
     progress: &dyn Progress,
     cancel: &AtomicBool,
 ) -> anyhow::Result<RunOutcome> {
+    super::run::with_threads(s, || plan_in_pool(s, out_dir, progress, cancel))
+}
+
+fn plan_in_pool(
+    s: &Scenario,
+    out_dir: &Path,
+    progress: &dyn Progress,
+    cancel: &AtomicBool,
+) -> anyhow::Result<RunOutcome> {
     if !matches!(s.kind, RunKind::Impact(_)) {
         bail!(
             "plan needs an impact scenario ([ship], [ice] and [impact]); {} is an indentation \

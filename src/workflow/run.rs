@@ -94,8 +94,14 @@ pub(crate) fn finish_report(
         .source
         .as_ref()
         .and_then(|p| std::fs::read_to_string(p).ok());
-    write_report(out_dir, &mut report, stages, text.as_deref())
-        .with_context(|| format!("writing the report into {}", out_dir.display()))?;
+    write_report(
+        out_dir,
+        &mut report,
+        stages,
+        text.as_deref(),
+        s.output.plots,
+    )
+    .with_context(|| format!("writing the report into {}", out_dir.display()))?;
     Ok(RunOutcome {
         out_dir: out_dir.to_path_buf(),
         rows: stages.iter().map(summary_row).collect(),
@@ -108,6 +114,30 @@ pub(crate) fn finish_report(
 /// One run of the scenario as written (an indentation test, or one impact with the
 /// scenario's spalls). Writes the report folder `out_dir`.
 pub fn run(
+    s: &Scenario,
+    out_dir: &Path,
+    progress: &dyn Progress,
+    cancel: &AtomicBool,
+) -> anyhow::Result<RunOutcome> {
+    with_threads(s, || run_in_pool(s, out_dir, progress, cancel))
+}
+
+/// Runs `f` on a thread pool of `solver.threads` threads when the scenario sets it.
+pub(crate) fn with_threads<T: Send>(
+    s: &Scenario,
+    f: impl FnOnce() -> anyhow::Result<T> + Send,
+) -> anyhow::Result<T> {
+    match s.solver.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .with_context(|| format!("solver.threads = {n}: cannot start the thread pool"))?
+            .install(f),
+        None => f(),
+    }
+}
+
+fn run_in_pool(
     s: &Scenario,
     out_dir: &Path,
     progress: &dyn Progress,
