@@ -1,6 +1,8 @@
-//! `bench`: the thin wrapper the lead connects to the solver's benchmark.
+//! `bench`: times the paper-resolution pyramid model (see [`icecrush::workflow::bench`]).
 
 use anyhow::Result;
+use icecrush::geometry::PAPER_ELEMENT_SIZE_M;
+use icecrush::workflow::{self, BenchOptions};
 
 /// Validated `bench` options.
 #[derive(Debug, Clone, PartialEq)]
@@ -9,16 +11,20 @@ pub struct BenchConfig {
     pub steps: usize,
     /// Worker threads (None: all cores).
     pub threads: Option<usize>,
-    /// Mesh density relative to the paper: facet element size 0.03 m / `scale`.
+    /// Mesh density relative to the paper: facet element size
+    /// [`PAPER_ELEMENT_SIZE_M`] (0.04 m, the paper's element count) / `scale`.
     pub scale: f64,
 }
 
-/// Run the benchmark and return its `key: value` lines (`hexahedra`, `shells`, `steps`,
-/// `ns_per_element_step`, `projected_full_run_s`, `peak_memory_mib`, `threads`).
-///
-/// Not connected to the solver yet: the lead replaces the body with a call to
-/// `icecrush::workflow::bench`.
+/// Runs the benchmark and returns its `key: value` lines (`hexahedra`, `shells`, `nodes`,
+/// `steps`, `wall_s`, `steps_per_s`, `ns_per_element_step`, `time_step_s`,
+/// `projected_full_run_s`, `peak_memory_mib`, `threads`, ...).
 pub fn bench(config: &BenchConfig) -> Result<Vec<(String, String)>> {
-    let _ = config;
-    anyhow::bail!("bench: not wired")
+    let options = BenchOptions {
+        steps: config.steps,
+        threads: config.threads,
+        element_size_m: PAPER_ELEMENT_SIZE_M / config.scale,
+        ..BenchOptions::default()
+    };
+    Ok(workflow::bench(&options)?.lines())
 }

@@ -1,5 +1,6 @@
 //! Runs of a scenario: one run as written (`run`) and the three-stage plan (`plan`).
 
+mod bench;
 mod build;
 mod export;
 mod outcome;
@@ -7,6 +8,9 @@ mod plan;
 mod run;
 mod stage;
 
+pub use bench::{
+    bench, bench_scenario, bench_stage, peak_memory_mib, BenchError, BenchOptions, BenchResult,
+};
 pub use build::{impact_driver, patch_config, stage_spec};
 pub use export::{stage_report, write_report, CsvSink};
 pub use outcome::{NoProgress, Progress, RunOutcome, SummaryRow};
