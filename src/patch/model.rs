@@ -57,6 +57,10 @@ pub struct Patch {
     /// Energy of the plate at the start (kinetic), J.
     plate_e0_j: f64,
     mesh: SetMesh,
+    /// Block element `j` is mesh hexahedron `hex_of_elem[j]` (the blocks hold the elements
+    /// stack by stack, see [`HexBlock::pair_stacks`]); `elem_of_hex` is the inverse.
+    hex_of_elem: Vec<u32>,
+    elem_of_hex: Vec<u32>,
     set_nodes: usize,
     /// Plan position of each set node, its coordinates and tributary plan area (m2).
     plan_of: Vec<u32>,
@@ -89,16 +93,16 @@ fn foam_block(
     foam: &CrushableFoam,
     density: f64,
     mesh: &SetMesh,
+    order: &[u32],
     offset: u32,
     nodes: &NodeSet,
 ) -> Result<HexBlock, SolverError> {
     let mut m = foam.clone();
     m.density_kg_m3 = density;
-    let conn: Vec<[u32; 8]> = mesh
-        .hexes
+    let conn: Vec<[u32; 8]> = order
         .iter()
-        .map(|h| {
-            let mut c = *h;
+        .map(|&e| {
+            let mut c = mesh.hexes[e as usize];
             for n in c.iter_mut() {
                 *n += offset;
             }
@@ -106,6 +110,34 @@ fn foam_block(
         })
         .collect();
     HexBlock::new(name, Material::Foam(m), conn, Kinematics::Column, nodes)
+}
+
+/// The mesh hexahedra stack by stack: element `stack * cells + level` of the result is the
+/// hexahedron over the stack's plan quadrilateral whose bottom nodes are at `level`
+/// (stacks numbered in the order their quadrilaterals first appear in the mesh). The
+/// identity if the mesh is not such a stacked column mesh.
+fn stack_order(mesh: &SetMesh) -> Vec<u32> {
+    let levels = mesh.levels;
+    let n = mesh.hexes.len();
+    let identity = || (0..n as u32).collect();
+    if levels < 2 || !n.is_multiple_of(levels - 1) {
+        return identity();
+    }
+    let cells = levels - 1;
+    let mut stack_of = std::collections::HashMap::new();
+    let mut order = vec![u32::MAX; n];
+    for (e, h) in mesh.hexes.iter().enumerate() {
+        let cols = [h[0], h[1], h[2], h[3]].map(|k| k as usize / levels);
+        let level = h[0] as usize % levels;
+        let next = stack_of.len();
+        let stack = *stack_of.entry(cols).or_insert(next);
+        let j = stack * cells + level;
+        if level >= cells || j >= n || order[j] != u32::MAX {
+            return identity();
+        }
+        order[j] = e as u32;
+    }
+    order
 }
 
 impl Patch {
@@ -131,11 +163,17 @@ impl Patch {
             .collect();
         nodes.set_constraints(base, Constraint::Fixed);
         let split = if config.split_mass { 0.5 } else { 1.0 };
+        let hex_of_elem = stack_order(&mesh);
+        let mut elem_of_hex = vec![0u32; hex_of_elem.len()];
+        for (j, &e) in hex_of_elem.iter().enumerate() {
+            elem_of_hex[e as usize] = j as u32;
+        }
         let b1 = foam_block(
             "M1",
             &config.m1,
             split * config.m1.density_kg_m3,
             &mesh,
+            &hex_of_elem,
             0,
             &nodes,
         )?;
@@ -144,9 +182,12 @@ impl Patch {
             &config.m2,
             split * config.m2.density_kg_m3,
             &mesh,
+            &hex_of_elem,
             n as u32,
             &nodes,
         )?;
+        let mut blocks = [b1, b2];
+        HexBlock::pair_stacks(&mut blocks, mesh.levels, n);
 
         // Plan positions: node columns share x, y.
         let mut plan_of = vec![0u32; n];
@@ -190,7 +231,7 @@ impl Patch {
         let plan_count = plan_xy.len();
         let mut patch = Patch {
             nodes,
-            blocks: [b1, b2],
+            blocks,
             plate,
             plate_e0_j: 0.0,
             set_nodes: n,
@@ -216,18 +257,22 @@ impl Patch {
             plan_flag: vec![0; plan_count],
             plan_force: vec![0.0; plan_count],
             mesh,
+            hex_of_elem,
+            elem_of_hex,
         };
         patch.apply_due_spalls(0.0)?;
         patch.rebuild();
         // A zero-length force pass gives the first stable step.
         patch.nodes.clear_forces();
-        let mut stable = f64::INFINITY;
-        for b in patch.blocks.iter_mut() {
-            stable = stable.min(
-                b.compute_forces(&mut patch.nodes, 0.0, &patch.params.element, 0.0, 0)?
-                    .stable_dt_s,
-            );
-        }
+        let stable = HexBlock::compute_pair_forces(
+            &mut patch.blocks,
+            &mut patch.nodes,
+            0.0,
+            &patch.params.element,
+            0.0,
+            0,
+        )?
+        .stable_dt_s;
         patch.stable_dt_s = stable.min(patch.plate_dt_s).min(patch.contact_dt_s);
         patch.dt_next_s = patch
             .params
@@ -358,7 +403,7 @@ impl Patch {
                     continue;
                 }
                 let conn = &b.conn[e];
-                let a = self.mesh.footprint_area[e];
+                let a = self.mesh.footprint_area[self.hex_of_elem[e] as usize];
                 let h = b.initial_volume(e) / a;
                 for &k in &conn[4..8] {
                     top_area[k as usize] += 0.25 * a;
@@ -419,6 +464,7 @@ impl Patch {
                         self.mesh.hex_layer[e] as usize == f.layer
                             && self.mesh.hex_quadrant[e] as usize == f.quadrant
                     })
+                    .map(|e| self.elem_of_hex[e] as usize)
                     .collect();
                 self.blocks[s].kill_many(&hexes);
             }
@@ -442,27 +488,34 @@ impl Patch {
         let dt = self.dt_next_s;
         self.nodes.clear_forces();
         self.plate.begin_step();
-        let mut stable = f64::INFINITY;
-        for b in self.blocks.iter_mut() {
-            let s = b.compute_forces(
-                &mut self.nodes,
-                self.dt_prev_s,
-                &self.params.element,
-                self.time_s,
-                self.steps,
-            )?;
-            self.energy.internal_j += s.internal_j;
-            self.energy.hourglass_j += s.hourglass_j;
-            self.energy.damping_j += s.damping_j;
-            stable = stable.min(s.stable_dt_s);
-        }
+        // Contact first: it reads the positions of the facet nodes and the plate at the start
+        // of the step. Then the facets and the plate advance independently, side by side.
         let c = self.contact.apply(&mut self.nodes, &mut self.plate);
-        let ns = integrate_nodes(&mut self.nodes, dt, self.time_s, self.steps)?;
-        self.plate.set_prescribed_velocity_all(plate_velocity_m_s);
-        let ps = self
-            .plate
-            .step(dt)
-            .map_err(|e| SolverError::Setup(format!("plate: {e}")))?;
+        let (blocks, nodes, plate) = (&mut self.blocks, &mut self.nodes, &mut self.plate);
+        let (dt_prev, params, time_s, steps) = (
+            self.dt_prev_s,
+            &self.params.element,
+            self.time_s,
+            self.steps,
+        );
+        let (facets, plate_step) = rayon::join(
+            || -> Result<_, SolverError> {
+                let s =
+                    HexBlock::compute_pair_forces(blocks, nodes, dt_prev, params, time_s, steps)?;
+                let ns = integrate_nodes(nodes, dt, time_s, steps)?;
+                Ok((s, ns))
+            },
+            || {
+                plate.set_prescribed_velocity_all(plate_velocity_m_s);
+                plate.step(dt)
+            },
+        );
+        let (s, ns) = facets?;
+        let ps = plate_step.map_err(|e| SolverError::Setup(format!("plate: {e}")))?;
+        self.energy.internal_j += s.internal_j;
+        self.energy.hourglass_j += s.hourglass_j;
+        self.energy.damping_j += s.damping_j;
+        let stable = s.stable_dt_s;
         self.energy.kinetic_j = ns.kinetic_j;
         // The plate's integrator conserves its energy exactly up to the work done on it.
         self.energy.plate_j =
@@ -599,9 +652,10 @@ impl Patch {
 
     /// Volumetric strain and zz stress of hex `e` of set `set` (0: M1, 1: M2).
     pub fn element_state(&self, set: usize, e: usize) -> (f64, f64) {
+        let j = self.elem_of_hex[e] as usize;
         (
-            self.blocks[set].volumetric_strain(e),
-            self.blocks[set].stress_zz(e),
+            self.blocks[set].volumetric_strain(j),
+            self.blocks[set].stress_zz(j),
         )
     }
 
@@ -647,4 +701,155 @@ fn build_plate(config: &PlateConfig, base_m: f64, z_lower_m: f64) -> Result<Plat
             Plate::Elastic(Box::new(p))
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{FacetShape, PyramidParams};
+    use crate::plate::{PlateMaterial, PlateMesh};
+    use crate::spall::{SpallEvent, SpallTrigger};
+
+    /// A coarse paper-like patch (elastic plate) with one spall during the run.
+    fn config() -> PatchConfig {
+        PatchConfig {
+            geometry: PyramidParams {
+                element_size_m: 0.12,
+                facet: FacetShape::Flat,
+                ..PyramidParams::paper()
+            },
+            m1: CrushableFoam::paper_m1(0.1),
+            m2: CrushableFoam::paper_m2(0.1),
+            split_mass: false,
+            plate: PlateConfig::Elastic {
+                mesh: PlateMesh {
+                    nx: 20,
+                    ny: 20,
+                    size_m: [3.2, 3.2],
+                    centre_xy: [0.0, 0.0],
+                },
+                material: PlateMaterial::paper(),
+            },
+            contact_penalty: 0.1,
+            solver: SolverParams::default(),
+            spalls: vec![SpallEvent {
+                trigger: SpallTrigger::Time(6.0e-4),
+                kill: vec![FacetId::new(FacetSet::M1, 1, 0)],
+            }],
+            initial_gap_m: 0.0,
+        }
+    }
+
+    /// Runs `steps` steps crushing at 3 m/s; returns the patch and the force history.
+    fn run(mut patch: Patch, steps: usize) -> (Patch, Vec<f64>) {
+        patch.start_plate(-3.0).unwrap();
+        let mut forces = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            let s = patch.step(-3.0).expect("the patch steps");
+            patch.apply_due_spalls(0.0).unwrap();
+            forces.push(s.force_n);
+        }
+        (patch, forces)
+    }
+
+    fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool")
+            .install(f)
+    }
+
+    #[test]
+    fn the_sets_step_stack_by_stack() {
+        let patch = Patch::new(&config()).unwrap();
+        assert!(
+            HexBlock::is_stacked(&patch.blocks),
+            "the pyramid mesh must be recognised as stacked columns"
+        );
+        // Element bookkeeping goes through the permutation: a hex and its element agree.
+        for e in [0, 17, patch.mesh.hexes.len() - 1] {
+            let j = patch.elem_of_hex[e] as usize;
+            assert_eq!(patch.hex_of_elem[j] as usize, e);
+            let mesh_conn = patch.mesh.hexes[e];
+            assert_eq!(
+                patch.blocks[0].conn[j], mesh_conn,
+                "M1 element {j} is hex {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn stacked_steps_match_block_by_block_steps() {
+        let steps = 400;
+        let a = Patch::new(&config()).unwrap();
+        let mut b = Patch::new(&config()).unwrap();
+        HexBlock::unstack(&mut b.blocks);
+        assert!(!HexBlock::is_stacked(&b.blocks));
+        let (a, fa) = in_pool(1, || run(a, steps));
+        let (b, fb) = in_pool(1, || run(b, steps));
+        assert_eq!(
+            a.spall_records().len(),
+            1,
+            "the spall must fire during the run"
+        );
+        let peak = fb.iter().cloned().fold(0.0, f64::max);
+        assert!(
+            peak > 2.0e4,
+            "contact must be well developed: peak force {peak} N"
+        );
+        for (k, (x, y)) in fa.iter().zip(&fb).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-9 * peak,
+                "step {k}: stacked force {x} N vs block-by-block {y} N"
+            );
+        }
+        for (name, x, y) in [
+            ("internal", a.energy.internal_j, b.energy.internal_j),
+            ("hourglass", a.energy.hourglass_j, b.energy.hourglass_j),
+            ("damping", a.energy.damping_j, b.energy.damping_j),
+            ("kinetic", a.energy.kinetic_j, b.energy.kinetic_j),
+        ] {
+            assert!(
+                (x - y).abs() <= 1e-9 * a.energy.external_work_j.abs(),
+                "{name} energy: stacked {x} J vs block-by-block {y} J"
+            );
+        }
+        let dz = a
+            .nodes
+            .z
+            .iter()
+            .zip(&b.nodes.z)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        assert!(dz <= 1e-12, "node positions differ by {dz} m");
+        assert!(
+            (a.stable_dt() - b.stable_dt()).abs() <= 1e-12 * b.stable_dt(),
+            "stable step {} s vs {} s",
+            a.stable_dt(),
+            b.stable_dt()
+        );
+        assert!(
+            a.energy.balance_error().abs() < 0.01,
+            "energy balance error {}",
+            a.energy.balance_error()
+        );
+    }
+
+    #[test]
+    fn serial_and_parallel_steps_are_bitwise_identical() {
+        let steps = 250;
+        let (a, fa) = in_pool(1, || run(Patch::new(&config()).unwrap(), steps));
+        let (b, fb) = in_pool(2, || run(Patch::new(&config()).unwrap(), steps));
+        let (c, fc) = in_pool(2, || run(Patch::new(&config()).unwrap(), steps));
+        assert_eq!(fa, fb, "force history: 1 thread vs 2 threads");
+        assert_eq!(fb, fc, "force history: two runs on 2 threads");
+        assert_eq!(a.nodes.fz, b.nodes.fz, "node forces: 1 thread vs 2 threads");
+        assert_eq!(
+            a.nodes.z, b.nodes.z,
+            "node positions: 1 thread vs 2 threads"
+        );
+        assert_eq!(a.energy, b.energy, "energy account: 1 thread vs 2 threads");
+        assert_eq!(b.energy, c.energy, "energy account: two runs on 2 threads");
+        assert_eq!(a.stable_dt(), b.stable_dt(), "stable step: 1 vs 2 threads");
+    }
 }

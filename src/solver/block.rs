@@ -1,14 +1,16 @@
 //! A block of hexahedra sharing one material: element state and the per-step force loop.
 
-use crate::element::{
-    self as hex8, column_characteristic_length, column_force_into, column_hourglass_add,
-    column_kinematics, ColumnConstants, Hex8,
-};
+use crate::element::{self as hex8, ColumnConstants, Hex8};
 use crate::material::{Material, SolidMaterial};
 use crate::mesh::NodeSet;
 
 use super::time_step::{critical_step, element_damping_ratio};
 use super::SolverError;
+
+mod kernel;
+mod stack;
+
+use kernel::ColumnFootprint;
 
 /// How the nodes of a block move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,6 +50,15 @@ pub struct BlockStep {
     pub stable_dt_s: f64,
 }
 
+/// Mutable state of a column element: stress `[s_zz, s_xz, s_yz]` (Pa), volume (m3) and the
+/// stress work done on it since the start (J).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct ColumnState {
+    pub stress: [f64; 3],
+    pub volume_m3: f64,
+    pub work_j: f64,
+}
+
 /// Hexahedra of one material.
 #[derive(Debug, Clone)]
 pub struct HexBlock {
@@ -57,17 +68,20 @@ pub struct HexBlock {
     kinematics: Kinematics,
     alive: Vec<bool>,
     alive_list: Vec<u32>,
-    /// Initial volume, m3.
+    /// Initial volume, m3, and its inverse.
     v0: Vec<f64>,
-    /// Current volume, m3.
-    volume: Vec<f64>,
+    inv_v0: Vec<f64>,
     /// Foam damper coefficient `a = DAMP rho c L0`, Pa s.
     damper: Vec<f64>,
-    /// Stress work done on each element since the start, J.
+    /// General kinematics: current volume (m3), stress work (J) and stress of each element.
+    volume: Vec<f64>,
     work_j: Vec<f64>,
     stress6: Vec<[f64; 6]>,
-    stress3: Vec<[f64; 3]>,
-    column: Vec<ColumnConstants>,
+    /// Column kinematics: state and footprint constants of each element.
+    cstate: Vec<ColumnState>,
+    footprint: Vec<ColumnFootprint>,
+    /// Set on the first block of a pair stepped together ([`HexBlock::pair_stacks`]).
+    stacks: Option<Box<stack::Stacks>>,
 }
 
 #[inline(always)]
@@ -96,7 +110,7 @@ impl HexBlock {
         let n = conn.len();
         let mut v0 = Vec::with_capacity(n);
         let mut damper = Vec::with_capacity(n);
-        let mut column = Vec::new();
+        let mut footprint = Vec::new();
         let mut x = [[0.0; 8]; 3];
         let mut v = [[0.0; 8]; 3];
         for (e, c) in conn.iter().enumerate() {
@@ -118,7 +132,7 @@ impl HexBlock {
                 let cc = ColumnConstants::new(&x).map_err(|err| {
                     SolverError::Setup(format!("block '{name}': element {e}: {err}"))
                 })?;
-                column.push(cc);
+                footprint.push(ColumnFootprint::new(&cc));
             }
             let l0 = hex8::characteristic_length(&x, vol);
             v0.push(vol);
@@ -128,9 +142,19 @@ impl HexBlock {
                 Material::Rigid { .. } => 0.0,
             });
         }
-        let (stress6, stress3) = match kinematics {
-            Kinematics::General => (vec![[0.0; 6]; n], Vec::new()),
-            Kinematics::Column => (Vec::new(), vec![[0.0; 3]; n]),
+        let (volume, work_j, stress6, cstate) = match kinematics {
+            Kinematics::General => (v0.clone(), vec![0.0; n], vec![[0.0; 6]; n], Vec::new()),
+            Kinematics::Column => (
+                Vec::new(),
+                Vec::new(),
+                Vec::new(),
+                v0.iter()
+                    .map(|&v| ColumnState {
+                        volume_m3: v,
+                        ..Default::default()
+                    })
+                    .collect(),
+            ),
         };
         Ok(HexBlock {
             name: name.to_string(),
@@ -139,13 +163,15 @@ impl HexBlock {
             kinematics,
             alive: vec![true; n],
             alive_list: (0..n as u32).collect(),
-            volume: v0.clone(),
+            inv_v0: v0.iter().map(|v| 1.0 / v).collect(),
             v0,
             damper,
-            work_j: vec![0.0; n],
+            volume,
+            work_j,
             stress6,
-            stress3,
-            column,
+            cstate,
+            footprint,
+            stacks: None,
         })
     }
 
@@ -204,19 +230,22 @@ impl HexBlock {
 
     /// Current volume of element `e`, m3 (as of the last force pass).
     pub fn volume(&self, e: usize) -> f64 {
-        self.volume[e]
+        match self.kinematics {
+            Kinematics::General => self.volume[e],
+            Kinematics::Column => self.cstate[e].volume_m3,
+        }
     }
 
     /// Volumetric strain `1 - V/V0` of element `e`.
     pub fn volumetric_strain(&self, e: usize) -> f64 {
-        1.0 - self.volume[e] / self.v0[e]
+        1.0 - self.volume(e) / self.v0[e]
     }
 
     /// Stress component zz of element `e`, Pa (compression negative).
     pub fn stress_zz(&self, e: usize) -> f64 {
         match self.kinematics {
             Kinematics::General => self.stress6[e][2],
-            Kinematics::Column => self.stress3[e][0],
+            Kinematics::Column => self.cstate[e].stress[0],
         }
     }
 
@@ -225,7 +254,7 @@ impl HexBlock {
         match self.kinematics {
             Kinematics::General => self.stress6[e],
             Kinematics::Column => {
-                let s = self.stress3[e];
+                let s = self.cstate[e].stress;
                 [0.0, 0.0, s[0], 0.0, s[2], s[1]]
             }
         }
@@ -233,7 +262,10 @@ impl HexBlock {
 
     /// Stress work done on element `e` since the start, J.
     pub fn work_j(&self, e: usize) -> f64 {
-        self.work_j[e]
+        match self.kinematics {
+            Kinematics::General => self.work_j[e],
+            Kinematics::Column => self.cstate[e].work_j,
+        }
     }
 
     /// Subtracts the internal forces of the alive elements from the node force accumulators
@@ -289,64 +321,49 @@ impl HexBlock {
         time_s: f64,
         step: u64,
     ) -> Result<BlockStep, SolverError> {
-        let rho = mat.density();
-        let c = mat.wave_speed();
-        let mut out = BlockStep {
-            stable_dt_s: f64::INFINITY,
-            ..Default::default()
-        };
-        let mut z = [0.0; 8];
-        let mut vz = [0.0; 8];
-        let mut f = [0.0; 8];
+        let sp = SetParams::new(mat, params);
+        let mut acc = Partial::default();
+        let mut zb = [0.0; 4];
+        let mut zt = [0.0; 4];
+        let mut vb = [0.0; 4];
+        let mut vt = [0.0; 4];
+        let mut fb = [0.0; 4];
+        let mut ft = [0.0; 4];
         for &e in &self.alive_list {
             let e = e as usize;
             let conn = &self.conn[e];
-            for i in 0..8 {
-                let n = conn[i] as usize;
-                z[i] = nodes.z[n];
-                vz[i] = nodes.vz[n];
+            for c in 0..4 {
+                let (b, t) = (conn[c] as usize, conn[c + 4] as usize);
+                zb[c] = nodes.z[b];
+                zt[c] = nodes.z[t];
+                vb[c] = nodes.vz[b];
+                vt[c] = nodes.vz[t];
             }
-            let cc = &self.column[e];
-            let k = column_kinematics(cc, &z, &vz);
-            let vol = k.volume_m3;
-            if !(vol > 0.0) {
+            let inputs = ElementInputs {
+                inv_v0: self.inv_v0[e],
+                damper: self.damper[e],
+            };
+            let st = &mut self.cstate[e];
+            if let Err(vol) = column_element(
+                mat,
+                &sp,
+                &self.footprint[e],
+                [&zb, &zt, &vb, &vt],
+                st,
+                inputs,
+                dt,
+                &mut fb,
+                &mut ft,
+                &mut acc,
+            ) {
                 return Err(self.inverted(e, vol, time_s, step));
             }
-            self.volume[e] = vol;
-            let eps_v = 1.0 - vol / self.v0[e];
-            let s = &mut self.stress3[e];
-            let old = *s;
-            mat.update_stress_column(s, &k.rate, dt, eps_v);
-            let d = k.rate;
-            let work = 0.5
-                * ((old[0] + s[0]) * d[0]
-                    + 2.0 * (old[1] + s[1]) * d[1]
-                    + 2.0 * (old[2] + s[2]) * d[2])
-                * vol
-                * dt;
-            self.work_j[e] += work;
-            out.internal_j += work;
-            // Viscous stresses: the foam damper a D and the bulk viscosity q (on the pressure).
-            let a = self.damper[e];
-            let l = vol.cbrt();
-            let q = hex8::bulk_viscosity(rho, l, c, d[0], params.bulk_q1, params.bulk_q2);
-            let total = [s[0] + a * d[0] - q, s[1] + a * d[1], s[2] + a * d[2]];
-            out.damping_j +=
-                (a * (d[0] * d[0] + 2.0 * d[1] * d[1] + 2.0 * d[2] * d[2]) - q * d[0]) * vol * dt;
-            column_force_into(cc, &k, &total, &mut f);
-            for fi in f.iter_mut() {
-                *fi = -*fi;
+            for c in 0..4 {
+                nodes.fz[conn[c] as usize] += fb[c];
+                nodes.fz[conn[c + 4] as usize] += ft[c];
             }
-            let c_h = hex8::hourglass_coefficient(params.hourglass_qh, rho, c, vol);
-            out.hourglass_j += column_hourglass_add(cc, &k, &z, &vz, c_h, &mut f) * dt;
-            for i in 0..8 {
-                nodes.fz[conn[i] as usize] += f[i];
-            }
-            let length = column_characteristic_length(cc, &k, &z);
-            let xi = element_damping_ratio(a, rho, c, length, d[0], params.bulk_q1, params.bulk_q2);
-            out.stable_dt_s = out.stable_dt_s.min(critical_step(length, c, xi));
         }
-        Ok(out)
+        Ok(acc.block_step())
     }
 
     fn general_pass<M: SolidMaterial>(
@@ -426,4 +443,122 @@ impl HexBlock {
         }
         Ok(out)
     }
+}
+
+/// Per-set constants of the column kernel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SetParams {
+    rho: f64,
+    c: f64,
+    /// Hourglass coefficient over `V^(2/3)`: `0.25 QH rho c`, kg/(m2 s).
+    k_h: f64,
+    q1: f64,
+    q2: f64,
+    inv_rho_c: f64,
+    q1_over_c: f64,
+}
+
+impl SetParams {
+    pub(crate) fn new<M: SolidMaterial>(mat: &M, p: &ElementParams) -> Self {
+        let rho = mat.density();
+        let c = mat.wave_speed();
+        SetParams {
+            rho,
+            c,
+            k_h: 0.25 * p.hourglass_qh * rho * c,
+            q1: p.bulk_q1,
+            q2: p.bulk_q2,
+            inv_rho_c: 1.0 / (rho * c),
+            q1_over_c: p.bulk_q1 / c,
+        }
+    }
+}
+
+/// Per-element constants read by the column kernel.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ElementInputs {
+    pub inv_v0: f64,
+    pub damper: f64,
+}
+
+/// Energy increments (J) and the largest inverse critical step (1/s) of a run of elements,
+/// summed in the order the elements were visited.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Partial {
+    pub internal_j: f64,
+    pub hourglass_j: f64,
+    pub damping_j: f64,
+    pub max_inv_dt: f64,
+}
+
+impl Partial {
+    pub(crate) fn add(&mut self, o: &Partial) {
+        self.internal_j += o.internal_j;
+        self.hourglass_j += o.hourglass_j;
+        self.damping_j += o.damping_j;
+        self.max_inv_dt = self.max_inv_dt.max(o.max_inv_dt);
+    }
+
+    pub(crate) fn block_step(&self) -> BlockStep {
+        BlockStep {
+            internal_j: self.internal_j,
+            hourglass_j: self.hourglass_j,
+            damping_j: self.damping_j,
+            // No element: no limit.
+            stable_dt_s: 1.0 / self.max_inv_dt,
+        }
+    }
+}
+
+/// One column element over a step: kinematics from the corner z and z-velocities
+/// `[zb, zt, vb, vt]`, stress update, viscous stresses, forces ON the bottom and top corner
+/// nodes (`fb`, `ft`, N), energies and inverse critical step into `acc`. An inverted element
+/// (volume <= 0) returns its volume and leaves zero forces.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn column_element<M: SolidMaterial>(
+    mat: &M,
+    sp: &SetParams,
+    fp: &ColumnFootprint,
+    [zb, zt, vb, vt]: [&[f64; 4]; 4],
+    st: &mut ColumnState,
+    inputs: ElementInputs,
+    dt: f64,
+    fb: &mut [f64; 4],
+    ft: &mut [f64; 4],
+    acc: &mut Partial,
+) -> Result<(), f64> {
+    let k = kernel::kinematics(fp, zb, zt, vb, vt);
+    let vol = k.volume_m3;
+    if !(vol > 0.0) {
+        *fb = [0.0; 4];
+        *ft = [0.0; 4];
+        return Err(vol);
+    }
+    st.volume_m3 = vol;
+    let eps_v = 1.0 - vol * inputs.inv_v0;
+    let old = st.stress;
+    let s = &mut st.stress;
+    mat.update_stress_column(s, &k.rate, dt, eps_v);
+    let d = k.rate;
+    let work = 0.5
+        * ((old[0] + s[0]) * d[0] + 2.0 * (old[1] + s[1]) * d[1] + 2.0 * (old[2] + s[2]) * d[2])
+        * vol
+        * dt;
+    st.work_j += work;
+    acc.internal_j += work;
+    // Viscous stresses: the foam damper a D and the bulk viscosity q (on the pressure), with
+    // the length V^(1/3) that also scales the hourglass coefficient.
+    let a = inputs.damper;
+    let l = kernel::fast_cbrt(vol);
+    let q = hex8::bulk_viscosity(sp.rho, l, sp.c, d[0], sp.q1, sp.q2);
+    let total = [s[0] + a * d[0] - q, s[1] + a * d[1], s[2] + a * d[2]];
+    acc.damping_j +=
+        (a * (d[0] * d[0] + 2.0 * d[1] * d[1] + 2.0 * d[2] * d[2]) - q * d[0]) * vol * dt;
+    let c_h = sp.k_h * l * l;
+    acc.hourglass_j += kernel::forces(fp, &k, &total, c_h, fb, ft) * dt;
+    let inv_l = kernel::inverse_length(fp, &k);
+    let w = kernel::inverse_critical_step(inv_l, sp.c, a * sp.inv_rho_c, d[0], sp.q1_over_c, sp.q2);
+    acc.max_inv_dt = acc.max_inv_dt.max(w);
+    Ok(())
 }

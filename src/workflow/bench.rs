@@ -75,6 +75,9 @@ pub struct BenchResult {
     pub steps: u64,
     /// Wall time of the timed steps, s.
     pub wall_s: f64,
+    /// CPU time of all threads of the process over the timed steps, s (0 where
+    /// /proc is not available). Below `threads * wall_s` when other work shares the cores.
+    pub cpu_s: f64,
     /// Mean time step over the timed steps, s.
     pub time_step_s: f64,
     /// Penetration (plate corner travel) at the end, m.
@@ -116,6 +119,7 @@ impl BenchResult {
             kv("warmup_steps", self.warmup_steps.to_string()),
             kv("steps", self.steps.to_string()),
             kv("wall_s", format!("{:.3}", self.wall_s)),
+            kv("cpu_s", format!("{:.3}", self.cpu_s)),
             kv("steps_per_s", format!("{:.1}", self.steps_per_s())),
             kv(
                 "ns_per_element_step",
@@ -180,7 +184,9 @@ struct BenchDriver {
     timed: u64,
     timed_dt_s: f64,
     start: Option<Instant>,
+    cpu_start_s: f64,
     wall_s: f64,
+    cpu_s: f64,
     done: bool,
 }
 
@@ -204,6 +210,7 @@ impl PlateDriver for BenchDriver {
                 self.warmup_steps += 1;
                 if self.travel_m >= self.warmup_m {
                     // One loop iteration lies between two `advance` calls: time from here.
+                    self.cpu_start_s = process_cpu_s();
                     self.start = Some(Instant::now());
                 }
             }
@@ -212,6 +219,7 @@ impl PlateDriver for BenchDriver {
                 self.timed_dt_s += dt_s;
                 if self.timed >= self.steps && !self.done {
                     self.wall_s = start.elapsed().as_secs_f64();
+                    self.cpu_s = (process_cpu_s() - self.cpu_start_s).max(0.0);
                     self.done = true;
                 }
             }
@@ -226,6 +234,25 @@ impl PlateDriver for BenchDriver {
     fn end_time_s(&self) -> f64 {
         1.0
     }
+}
+
+/// CPU time of all threads of this process so far (sum of the on-CPU times in
+/// /proc/self/task/*/schedstat), s; 0 if unknown.
+pub fn process_cpu_s() -> f64 {
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
+        return 0.0;
+    };
+    let mut ns = 0u64;
+    for t in tasks.flatten() {
+        if let Ok(text) = std::fs::read_to_string(t.path().join("schedstat")) {
+            ns += text
+                .split_whitespace()
+                .next()
+                .and_then(|v| v.parse::<u64>().ok())
+                .unwrap_or(0);
+        }
+    }
+    ns as f64 * 1e-9
 }
 
 /// Peak resident memory of this process (VmHWM of /proc/self/status), MiB; 0 if unknown.
@@ -299,7 +326,9 @@ fn run_bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
         timed: 0,
         timed_dt_s: 0.0,
         start: None,
+        cpu_start_s: 0.0,
         wall_s: 0.0,
+        cpu_s: 0.0,
         done: false,
     };
     patch
@@ -330,6 +359,7 @@ fn run_bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
         warmup_steps: driver.warmup_steps,
         steps: driver.timed,
         wall_s: driver.wall_s,
+        cpu_s: driver.cpu_s,
         time_step_s: driver.timed_dt_s / driver.timed as f64,
         penetration_m: driver.travel_m,
         force_n,

@@ -9,7 +9,8 @@ mod run;
 mod stage;
 
 pub use bench::{
-    bench, bench_scenario, bench_stage, peak_memory_mib, BenchError, BenchOptions, BenchResult,
+    bench, bench_scenario, bench_stage, peak_memory_mib, process_cpu_s, BenchError, BenchOptions,
+    BenchResult,
 };
 pub use build::{impact_driver, patch_config, stage_spec};
 pub use export::{stage_report, write_report, CsvSink};
