@@ -852,4 +852,56 @@ mod tests {
         assert_eq!(b.energy, c.energy, "energy account: two runs on 2 threads");
         assert_eq!(a.stable_dt(), b.stable_dt(), "stable step: 1 vs 2 threads");
     }
+
+    #[test]
+    fn paired_two_lane_pass_equals_scalar_pass_bitwise() {
+        // Snapshots of a crushing run (capped stresses with shear, one facet spalled).
+        let mut patch = Patch::new(&config()).unwrap();
+        patch.start_plate(-3.0).unwrap();
+        let mut compared = 0;
+        for k in 0..240 {
+            patch.step(-3.0).unwrap();
+            patch.apply_due_spalls(0.0).unwrap();
+            if k % 60 != 59 {
+                continue;
+            }
+            let dt = patch.dt_prev_s;
+            let params = patch.params.element;
+            let mut out = Vec::new();
+            for paired in [true, false] {
+                let mut blocks = patch.blocks.clone();
+                let mut nodes = patch.nodes.clone();
+                nodes.clear_forces();
+                let s = HexBlock::pair_forces(&mut blocks, &mut nodes, dt, &params, 0.0, 0, paired)
+                    .unwrap();
+                out.push((s, nodes.fz, blocks));
+            }
+            let (a, b) = (&out[0], &out[1]);
+            assert_eq!(
+                a.0, b.0,
+                "step {k}: energies and stable step, paired vs scalar"
+            );
+            assert_eq!(a.1, b.1, "step {k}: node forces, paired vs scalar");
+            for set in 0..2 {
+                for e in 0..a.2[set].len() {
+                    let (x, y) = (&a.2[set], &b.2[set]);
+                    assert_eq!(x.stress(e), y.stress(e), "set {set} element {e} stress");
+                    assert_eq!(x.volume(e), y.volume(e), "set {set} element {e} volume");
+                    assert_eq!(x.work_j(e), y.work_j(e), "set {set} element {e} work");
+                }
+            }
+            let capped_with_shear = (0..a.2[0].len())
+                .filter(|&e| {
+                    let s = a.2[0].stress(e);
+                    s[2] < -1.0e5 && (s[4] != 0.0 || s[5] != 0.0)
+                })
+                .count();
+            assert!(
+                capped_with_shear > 20,
+                "the snapshot must have loaded elements with shear ({capped_with_shear})"
+            );
+            compared += 1;
+        }
+        assert_eq!(compared, 4);
+    }
 }

@@ -8,6 +8,7 @@ use super::time_step::{critical_step, element_damping_ratio};
 use super::SolverError;
 
 mod kernel;
+mod simd;
 mod stack;
 
 use kernel::ColumnFootprint;

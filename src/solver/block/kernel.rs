@@ -19,9 +19,12 @@ use crate::element::ColumnConstants;
 
 /// Footprint patterns of the base vectors: `P0 = (1, 1, -1, -1)`, `P1 = (1, -1, -1, 1)`,
 /// `P2 = (1, -1, 1, -1)`.
-const P0: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
-const P1: [f64; 4] = [1.0, -1.0, -1.0, 1.0];
-const P2: [f64; 4] = [1.0, -1.0, 1.0, -1.0];
+pub(super) const P0: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
+pub(super) const P1: [f64; 4] = [1.0, -1.0, -1.0, 1.0];
+pub(super) const P2: [f64; 4] = [1.0, -1.0, 1.0, -1.0];
+
+/// First guess of `x^(-1/3)` from the bits of `x`: `CBRT_MAGIC - bits(x) / 3`.
+pub(super) const CBRT_MAGIC: u64 = 0x553e_f0ff_289d_d796;
 
 /// Constants of a column footprint (plan-view quadrilateral).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -205,7 +208,7 @@ pub(crate) fn fast_cbrt(x: f64) -> f64 {
     if !(f64::MIN_POSITIVE..f64::MAX).contains(&x) {
         return x.cbrt();
     }
-    let mut r = f64::from_bits(0x553e_f0ff_289d_d796_u64.wrapping_sub(x.to_bits() / 3));
+    let mut r = f64::from_bits(CBRT_MAGIC.wrapping_sub(x.to_bits() / 3));
     for _ in 0..3 {
         r = r * (4.0 - x * (r * r * r)) * (1.0 / 3.0);
     }

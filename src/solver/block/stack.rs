@@ -17,9 +17,10 @@
 use rayon::prelude::*;
 
 use super::kernel::ColumnFootprint;
+use super::simd::{self, F2};
 use super::{column_element, ColumnState, ElementInputs, HexBlock, Partial, SetParams};
 use super::{BlockStep, ElementParams, Kinematics, SolverError};
-use crate::material::{Material, SolidMaterial};
+use crate::material::{CrushableFoam, Material, SolidMaterial};
 use crate::mesh::NodeSet;
 
 /// Stacks per tile (the unit of parallel work and of the fixed summation order).
@@ -46,6 +47,13 @@ type TileJob<'a> = (
 /// The stack layout of a pair of column blocks and the scratch of their pass.
 #[derive(Debug, Clone)]
 pub(in crate::solver) struct Stacks {
+    layout: Layout,
+    scratch: Scratch,
+}
+
+/// Which nodes and footprints the stacks have.
+#[derive(Debug, Clone)]
+struct Layout {
     cells: usize,
     levels: usize,
     /// Nodes of one set; the second set's nodes follow the first's.
@@ -56,7 +64,12 @@ pub(in crate::solver) struct Stacks {
     /// Gather lists: the `(stack * 4 + corner)` entries around each node column.
     col_start: Vec<u32>,
     col_entry: Vec<u32>,
-    /// Forces ON the nodes per `(stack, corner, set, level)`, N.
+}
+
+/// Per-step buffers of a pair pass.
+#[derive(Debug, Clone)]
+struct Scratch {
+    /// Forces ON the nodes per `(stack, corner, level, set)`, N.
     forces: Vec<f64>,
     tiles: Vec<(Partial, Inverted)>,
 }
@@ -128,15 +141,19 @@ impl Stacks {
             }
         }
         Some(Stacks {
-            cells,
-            levels,
-            set_nodes,
-            footprint,
-            base,
-            col_start: count,
-            col_entry,
-            forces: vec![0.0; stacks * 8 * levels],
-            tiles: vec![(Partial::default(), None); stacks.div_ceil(TILE)],
+            layout: Layout {
+                cells,
+                levels,
+                set_nodes,
+                footprint,
+                base,
+                col_start: count,
+                col_entry,
+            },
+            scratch: Scratch {
+                forces: vec![0.0; stacks * 8 * levels],
+                tiles: vec![(Partial::default(), None); stacks.div_ceil(TILE)],
+            },
         })
     }
 }
@@ -150,8 +167,9 @@ struct SetView<'a, M> {
     damper: &'a [f64],
 }
 
-/// Walks stack `stack` of one set bottom-up and writes its corner forces into the rows
-/// `corner * 2 + set` of `f` (the stack's `8 * levels` forces).
+/// Walks a stack of one set bottom-up and writes its corner forces into
+/// `f[(corner * levels + level) * 2 + set]` (the stack's `8 * levels` forces); returns the
+/// sums of the walk.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn walk<M: SolidMaterial>(
@@ -167,9 +185,9 @@ fn walk<M: SolidMaterial>(
     vz: &[f64],
     dt: f64,
     f: &mut [f64],
-    acc: &mut Partial,
     err: &mut Inverted,
-) {
+) -> Partial {
+    let mut acc = Partial::default();
     let cells = levels - 1;
     let node = |c: usize, l: usize| offset + base[c] as usize + l;
     let mut zb = [0.0; 4];
@@ -204,7 +222,7 @@ fn walk<M: SolidMaterial>(
                 dt,
                 &mut fb,
                 &mut ft,
-                acc,
+                &mut acc,
             ) {
                 if err.is_none() {
                     *err = Some((set, j, vol));
@@ -215,31 +233,156 @@ fn walk<M: SolidMaterial>(
             ft = [0.0; 4];
         }
         for c in 0..4 {
-            f[(2 * c + set) * levels + k] = carry[c] + fb[c];
+            f[(c * levels + k) * 2 + set] = carry[c] + fb[c];
             carry[c] = ft[c];
         }
         zb = zt;
         vb = vt;
     }
     for c in 0..4 {
-        f[(2 * c + set) * levels + cells] = carry[c];
+        f[(c * levels + cells) * 2 + set] = carry[c];
+    }
+    acc
+}
+
+/// Walks stack `s` of both sets: its forces `f`, the states of its elements in both sets;
+/// adds its sums to `acc` (set 0, then set 1) and notes the first inverted element.
+trait StackWalker: Sync {
+    #[allow(clippy::too_many_arguments)]
+    fn walk(
+        &self,
+        s: usize,
+        j0: usize,
+        f: &mut [f64],
+        c0: &mut [ColumnState],
+        c1: &mut [ColumnState],
+        acc: &mut Partial,
+        err: &mut Inverted,
+    );
+}
+
+/// Scalar walks of each set (any solid materials).
+struct ScalarWalker<'a, M0, M1> {
+    s0: SetView<'a, M0>,
+    s1: SetView<'a, M1>,
+    st: &'a StackGeometry<'a>,
+}
+
+/// Paired two-lane walks of two foam sets.
+struct PairWalker<'a> {
+    p: simd::PairParams,
+    foams: [&'a CrushableFoam; 2],
+    alive: [&'a [bool]; 2],
+    inv_v0: [&'a [f64]; 2],
+    damper: [&'a [f64]; 2],
+    st: &'a StackGeometry<'a>,
+}
+
+/// What a walker needs of the layout.
+struct StackGeometry<'a> {
+    footprint: &'a [ColumnFootprint],
+    base: &'a [[u32; 4]],
+    levels: usize,
+    set_nodes: usize,
+    z: &'a [f64],
+    vz: &'a [f64],
+    dt: f64,
+}
+
+impl<M0: SolidMaterial, M1: SolidMaterial> StackWalker for ScalarWalker<'_, M0, M1> {
+    fn walk(
+        &self,
+        s: usize,
+        j0: usize,
+        f: &mut [f64],
+        c0: &mut [ColumnState],
+        c1: &mut [ColumnState],
+        acc: &mut Partial,
+        err: &mut Inverted,
+    ) {
+        let g = self.st;
+        let (fp, b) = (&g.footprint[s], &g.base[s]);
+        let p0 = walk(
+            &self.s0, c0, 0, 0, fp, b, j0, g.levels, g.z, g.vz, g.dt, f, err,
+        );
+        let p1 = walk(
+            &self.s1,
+            c1,
+            1,
+            g.set_nodes,
+            fp,
+            b,
+            j0,
+            g.levels,
+            g.z,
+            g.vz,
+            g.dt,
+            f,
+            err,
+        );
+        acc.add(&p0);
+        acc.add(&p1);
     }
 }
 
-/// The element pass of both sets and the gather of their forces into `fz`.
-#[allow(clippy::too_many_arguments)]
-fn pair_pass<M0: SolidMaterial, M1: SolidMaterial>(
-    st: &mut Stacks,
-    (s0, c0_all): (SetView<'_, M0>, &mut [ColumnState]),
-    (s1, c1_all): (SetView<'_, M1>, &mut [ColumnState]),
-    z: &[f64],
-    vz: &[f64],
+impl PairWalker<'_> {
+    fn set<'b>(&'b self, k: usize, cstate: &'b mut [ColumnState]) -> simd::PairSet<'b> {
+        simd::PairSet {
+            foam: self.foams[k],
+            cstate,
+            alive: self.alive[k],
+            inv_v0: self.inv_v0[k],
+            damper: self.damper[k],
+            offset: k * self.st.set_nodes,
+        }
+    }
+}
+
+impl StackWalker for PairWalker<'_> {
+    fn walk(
+        &self,
+        s: usize,
+        j0: usize,
+        f: &mut [f64],
+        c0: &mut [ColumnState],
+        c1: &mut [ColumnState],
+        acc: &mut Partial,
+        err: &mut Inverted,
+    ) {
+        let g = self.st;
+        let (sums, errs) = simd::walk_pair(
+            &self.p,
+            [self.set(0, c0), self.set(1, c1)],
+            &g.footprint[s],
+            &g.base[s],
+            j0,
+            g.levels,
+            g.z,
+            g.vz,
+            g.dt,
+            f,
+        );
+        acc.add(&sums[0]);
+        acc.add(&sums[1]);
+        for (k, e) in errs.into_iter().enumerate() {
+            if let (None, Some((j, v))) = (*err, e) {
+                *err = Some((k, j, v));
+            }
+        }
+    }
+}
+
+/// The element pass of both sets (tiles of stacks, in parallel on more than one thread)
+/// and the gather of their forces into `fz`.
+fn pair_pass<W: StackWalker>(
+    layout: &Layout,
+    st: &mut Scratch,
+    walker: &W,
+    c0_all: &mut [ColumnState],
+    c1_all: &mut [ColumnState],
     fz: &mut [f64],
-    dt: f64,
 ) -> (Partial, Inverted) {
-    let (cells, levels, set_nodes) = (st.cells, st.levels, st.set_nodes);
-    let (footprint, base) = (&st.footprint, &st.base);
-    let (s0_view, s1_view) = (&s0, &s1);
+    let (cells, levels) = (layout.cells, layout.levels);
     let job = |(t, (((f, c0), c1), out)): TileJob<'_>| {
         let mut acc = Partial::default();
         let mut err = None;
@@ -247,36 +390,12 @@ fn pair_pass<M0: SolidMaterial, M1: SolidMaterial>(
             let s = t * TILE + ls;
             let fs = &mut f[ls * 8 * levels..(ls + 1) * 8 * levels];
             let states = ls * cells..(ls + 1) * cells;
-            let (fp, b, j0) = (&footprint[s], &base[s], s * cells);
-            walk(
-                s0_view,
+            walker.walk(
+                s,
+                s * cells,
+                fs,
                 &mut c0[states.clone()],
-                0,
-                0,
-                fp,
-                b,
-                j0,
-                levels,
-                z,
-                vz,
-                dt,
-                fs,
-                &mut acc,
-                &mut err,
-            );
-            walk(
-                s1_view,
                 &mut c1[states],
-                1,
-                set_nodes,
-                fp,
-                b,
-                j0,
-                levels,
-                z,
-                vz,
-                dt,
-                fs,
                 &mut acc,
                 &mut err,
             );
@@ -310,13 +429,13 @@ fn pair_pass<M0: SolidMaterial, M1: SolidMaterial>(
             first = *e;
         }
     }
-    gather(st, fz, parallel);
+    gather(layout, &st.forces, fz, parallel);
     (total, first)
 }
 
 /// Adds the stack forces to the nodes: each node sums the stacks around its column in the
 /// order of the gather lists.
-fn gather(st: &Stacks, fz: &mut [f64], parallel: bool) {
+fn gather(st: &Layout, forces: &[f64], fz: &mut [f64], parallel: bool) {
     let (levels, n) = (st.levels, st.set_nodes);
     let (fz0, fz1) = fz.split_at_mut(n);
     let chunk = GATHER_COLUMNS * levels;
@@ -329,12 +448,11 @@ fn gather(st: &Stacks, fz: &mut [f64], parallel: bool) {
             );
             for &entry in &st.col_entry[st.col_start[col] as usize..st.col_start[col + 1] as usize]
             {
-                let src =
-                    &st.forces[2 * entry as usize * levels..(2 * entry as usize + 2) * levels];
-                let (s0, s1) = src.split_at(levels);
+                let e = entry as usize;
+                let src = &forces[2 * e * levels..2 * (e + 1) * levels];
                 for l in 0..levels {
-                    a[l] += s0[l];
-                    b[l] += s1[l];
+                    a[l] += src[2 * l];
+                    b[l] += src[2 * l + 1];
                 }
             }
         }
@@ -349,6 +467,26 @@ fn gather(st: &Stacks, fz: &mut [f64], parallel: bool) {
             .zip(fz1.chunks_mut(chunk))
             .enumerate()
             .for_each(job);
+    }
+}
+
+/// Lane constants of a pair of foams.
+fn pair_params(foams: [&CrushableFoam; 2], params: &ElementParams, dt: f64) -> simd::PairParams {
+    let [a, b] = foams.map(|m| SetParams::new(m, params));
+    let lanes = |f: fn(&SetParams) -> f64| F2::new(f(&a), f(&b));
+    simd::PairParams {
+        rho: lanes(|p| p.rho),
+        c: lanes(|p| p.c),
+        k_h: lanes(|p| p.k_h),
+        q1: lanes(|p| p.q1),
+        q2: lanes(|p| p.q2),
+        inv_rho_c: lanes(|p| p.inv_rho_c),
+        q1_over_c: lanes(|p| p.q1_over_c),
+        e_dt: F2::new(
+            foams[0].youngs_modulus_pa * dt,
+            foams[1].youngs_modulus_pa * dt,
+        ),
+        tsc: F2::new(foams[0].tension_cutoff_pa, foams[1].tension_cutoff_pa),
     }
 }
 
@@ -388,9 +526,23 @@ impl HexBlock {
         time_s: f64,
         step: u64,
     ) -> Result<BlockStep, SolverError> {
+        Self::pair_forces(blocks, nodes, dt_s, params, time_s, step, true)
+    }
+
+    /// [`HexBlock::compute_pair_forces`]; `paired` takes two foam elements per two-lane
+    /// pass (else each set is walked on its own, the scalar reference).
+    pub(crate) fn pair_forces(
+        blocks: &mut [HexBlock; 2],
+        nodes: &mut NodeSet,
+        dt_s: f64,
+        params: &ElementParams,
+        time_s: f64,
+        step: u64,
+        paired: bool,
+    ) -> Result<BlockStep, SolverError> {
         let stacked = match &blocks[0].stacks {
             Some(st) => {
-                nodes.len() == 2 * st.set_nodes
+                nodes.len() == 2 * st.layout.set_nodes
                     && !blocks[0].material.is_rigid()
                     && !blocks[1].material.is_rigid()
             }
@@ -406,40 +558,66 @@ impl HexBlock {
                 stable_dt_s: a.stable_dt_s.min(b.stable_dt_s),
             });
         }
-        let mut st = blocks[0].stacks.take().expect("checked above");
+        let mut stacks = blocks[0].stacks.take().expect("checked above");
+        let Stacks { layout, scratch } = &mut *stacks;
         let (first, second) = blocks.split_at_mut(1);
         let (b0, b1) = (&mut first[0], &mut second[0]);
         let (z, vz, fz) = (&nodes.z, &nodes.vz, &mut nodes.fz);
+        let geometry = StackGeometry {
+            footprint: &layout.footprint,
+            base: &layout.base,
+            levels: layout.levels,
+            set_nodes: layout.set_nodes,
+            z,
+            vz,
+            dt: dt_s,
+        };
         macro_rules! view {
             ($b:ident, $m:ident) => {
-                (
-                    SetView {
-                        mat: $m,
-                        sp: SetParams::new($m, params),
-                        alive: &$b.alive,
-                        inv_v0: &$b.inv_v0,
-                        damper: &$b.damper,
+                SetView {
+                    mat: $m,
+                    sp: SetParams::new($m, params),
+                    alive: &$b.alive,
+                    inv_v0: &$b.inv_v0,
+                    damper: &$b.damper,
+                }
+            };
+        }
+        macro_rules! scalar {
+            ($m0:ident, $m1:ident) => {
+                pair_pass(
+                    layout,
+                    scratch,
+                    &ScalarWalker {
+                        s0: view!(b0, $m0),
+                        s1: view!(b1, $m1),
+                        st: &geometry,
                     },
-                    &mut $b.cstate[..],
+                    &mut b0.cstate,
+                    &mut b1.cstate,
+                    fz,
                 )
             };
         }
         let (sum, err) = match (&b0.material, &b1.material) {
-            (Material::Foam(m0), Material::Foam(m1)) => {
-                pair_pass(&mut st, view!(b0, m0), view!(b1, m1), z, vz, fz, dt_s)
+            (Material::Foam(m0), Material::Foam(m1)) if paired => {
+                let walker = PairWalker {
+                    p: pair_params([m0, m1], params, dt_s),
+                    foams: [m0, m1],
+                    alive: [&b0.alive, &b1.alive],
+                    inv_v0: [&b0.inv_v0, &b1.inv_v0],
+                    damper: [&b0.damper, &b1.damper],
+                    st: &geometry,
+                };
+                pair_pass(layout, scratch, &walker, &mut b0.cstate, &mut b1.cstate, fz)
             }
-            (Material::Foam(m0), Material::Elastic(m1)) => {
-                pair_pass(&mut st, view!(b0, m0), view!(b1, m1), z, vz, fz, dt_s)
-            }
-            (Material::Elastic(m0), Material::Foam(m1)) => {
-                pair_pass(&mut st, view!(b0, m0), view!(b1, m1), z, vz, fz, dt_s)
-            }
-            (Material::Elastic(m0), Material::Elastic(m1)) => {
-                pair_pass(&mut st, view!(b0, m0), view!(b1, m1), z, vz, fz, dt_s)
-            }
+            (Material::Foam(m0), Material::Foam(m1)) => scalar!(m0, m1),
+            (Material::Foam(m0), Material::Elastic(m1)) => scalar!(m0, m1),
+            (Material::Elastic(m0), Material::Foam(m1)) => scalar!(m0, m1),
+            (Material::Elastic(m0), Material::Elastic(m1)) => scalar!(m0, m1),
             _ => unreachable!("rigid blocks are stepped block by block"),
         };
-        b0.stacks = Some(st);
+        b0.stacks = Some(stacks);
         if let Some((set, e, vol)) = err {
             return Err(blocks[set].inverted(e, vol, time_s, step));
         }
