@@ -18,10 +18,8 @@
 use crate::element::ColumnConstants;
 
 /// Footprint patterns of the base vectors: `P0 = (1, 1, -1, -1)`, `P1 = (1, -1, -1, 1)`,
-/// `P2 = (1, -1, 1, -1)`.
-pub(super) const P0: [f64; 4] = [1.0, 1.0, -1.0, -1.0];
-pub(super) const P1: [f64; 4] = [1.0, -1.0, -1.0, 1.0];
-pub(super) const P2: [f64; 4] = [1.0, -1.0, 1.0, -1.0];
+/// `P2 = (1, -1, 1, -1)` (the first two only appear through [`patterns`]).
+const P2: [f64; 4] = [1.0, -1.0, 1.0, -1.0];
 
 /// First guess of `x^(-1/3)` from the bits of `x`: `CBRT_MAGIC - bits(x) / 3`.
 pub(super) const CBRT_MAGIC: u64 = 0x553e_f0ff_289d_d796;
@@ -35,9 +33,15 @@ pub(crate) struct ColumnFootprint {
     /// Mean footprint gradient coefficients, 1/m.
     pub gx: [f64; 4],
     pub gy: [f64; 4],
+    /// Half of them (for the sums `z_top + z_bottom`; exact scaling), 1/m.
+    pub gx_half: [f64; 4],
+    pub gy_half: [f64; 4],
     /// In-plane moments of the symmetric base vector, `2 sum_c P2_c x_c` and `... y_c`, m.
     pub hx: f64,
     pub hy: f64,
+    /// Hourglass shape of the symmetric mode at each corner,
+    /// `P2_c - (gx_c hx + gy_c hy) / 2`.
+    pub hc: [f64; 4],
     /// Squared footprint area, m4.
     pub area_sq: f64,
     /// Footprint edge lengths c -> c+1, m.
@@ -48,12 +52,16 @@ impl ColumnFootprint {
     pub fn new(c: &ColumnConstants) -> Self {
         let mut a = [0.0; 4];
         a.copy_from_slice(&c.bz[4..]);
+        let (hx, hy) = (c.hx[2], c.hy[2]);
         ColumnFootprint {
             a,
             gx: c.gx,
             gy: c.gy,
-            hx: c.hx[2],
-            hy: c.hy[2],
+            gx_half: c.gx.map(|g| 0.5 * g),
+            gy_half: c.gy.map(|g| 0.5 * g),
+            hx,
+            hy,
+            hc: std::array::from_fn(|k| P2[k] - 0.5 * (c.gx[k] * hx + c.gy[k] * hy)),
             area_sq: c.footprint_area_m2 * c.footprint_area_m2,
             edge_m: c.edge_m,
         }
@@ -73,14 +81,16 @@ pub(crate) struct Kin {
     pub grad: [f64; 2],
     /// Corner heights `z_top - z_bottom`, m.
     pub dz: [f64; 4],
-    p0dz: f64,
-    p1dz: f64,
-    p2dz: f64,
-    p2zm: f64,
-    p0dv: f64,
-    p1dv: f64,
-    p2dv: f64,
-    p2vm: f64,
+    /// Patterns `P . x` of the heights, of the mid-surface z (`P2` only), of the velocity
+    /// differences and of the mid-surface velocities (`P2` only).
+    pub p0dz: f64,
+    pub p1dz: f64,
+    pub p2dz: f64,
+    pub p2zm: f64,
+    pub p0dv: f64,
+    pub p1dv: f64,
+    pub p2dv: f64,
+    pub p2vm: f64,
 }
 
 #[inline(always)]
@@ -88,10 +98,11 @@ fn dot4(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3])
 }
 
+/// `(P0 . x, P1 . x, P2 . x)` from the differences and sums of corner pairs.
 #[inline(always)]
-fn pattern(p: &[f64; 4], b: &[f64; 4]) -> f64 {
-    // p has entries +-1: exact sign flips.
-    (p[0] * b[0] + p[1] * b[1]) + (p[2] * b[2] + p[3] * b[3])
+pub(super) fn patterns(x: &[f64; 4]) -> (f64, f64, f64) {
+    let (u, w) = (x[0] - x[1], x[2] - x[3]);
+    ((x[0] + x[1]) - (x[2] + x[3]), u - w, u + w)
 }
 
 /// Kinematics from the corner z (m) and z-velocities (m/s) of the bottom and top faces.
@@ -106,22 +117,24 @@ pub(crate) fn kinematics(
     vt: &[f64; 4],
 ) -> Kin {
     let mut dz = [0.0; 4];
-    let mut zm = [0.0; 4];
+    let mut zs = [0.0; 4];
     let mut dv = [0.0; 4];
-    let mut vm = [0.0; 4];
+    let mut vs = [0.0; 4];
     for c in 0..4 {
         dz[c] = zt[c] - zb[c];
-        zm[c] = 0.5 * (zt[c] + zb[c]);
+        zs[c] = zt[c] + zb[c];
         dv[c] = vt[c] - vb[c];
-        vm[c] = 0.5 * (vt[c] + vb[c]);
+        vs[c] = vt[c] + vb[c];
     }
     let vol = dot4(&fp.a, &dz);
     let inv_v = 1.0 / vol;
     let dzz = dot4(&fp.a, &dv) * inv_v;
-    let sx = dot4(&fp.gx, &zm);
-    let sy = dot4(&fp.gy, &zm);
-    let dvdx = dot4(&fp.gx, &vm) - dzz * sx;
-    let dvdy = dot4(&fp.gy, &vm) - dzz * sy;
+    let sx = dot4(&fp.gx_half, &zs);
+    let sy = dot4(&fp.gy_half, &zs);
+    let dvdx = dot4(&fp.gx_half, &vs) - dzz * sx;
+    let dvdy = dot4(&fp.gy_half, &vs) - dzz * sy;
+    let (p0dz, p1dz, p2dz) = patterns(&dz);
+    let (p0dv, p1dv, p2dv) = patterns(&dv);
     Kin {
         volume_m3: vol,
         inv_volume: inv_v,
@@ -129,14 +142,14 @@ pub(crate) fn kinematics(
         slope: [sx, sy],
         grad: [dvdx, dvdy],
         dz,
-        p0dz: pattern(&P0, &dz),
-        p1dz: pattern(&P1, &dz),
-        p2dz: pattern(&P2, &dz),
-        p2zm: pattern(&P2, &zm),
-        p0dv: pattern(&P0, &dv),
-        p1dv: pattern(&P1, &dv),
-        p2dv: pattern(&P2, &dv),
-        p2vm: pattern(&P2, &vm),
+        p0dz,
+        p1dz,
+        p2dz,
+        p2zm: 0.5 * patterns(&zs).2,
+        p0dv,
+        p1dv,
+        p2dv,
+        p2vm: 0.5 * patterns(&vs).2,
     }
 }
 
@@ -160,23 +173,22 @@ pub(crate) fn forces(
     let q1 = dzz * k.p1dz - k.p1dv;
     let q3 = k.p2dv - dzz * k.p2dz;
     let q2 = 2.0 * k.p2vm - fp.hx * k.grad[0] - fp.hy * k.grad[1] - 2.0 * dzz * k.p2zm;
-    let qx = q2 * fp.hx;
-    let qy = q2 * fp.hy;
     let qz = -q0 * k.p0dz - q1 * k.p1dz + 2.0 * q2 * k.p2zm + q3 * k.p2dz;
     let power = (q0 * q0 + q1 * q1) + (q2 * q2 + q3 * q3);
-    let r = sx * qx + sy * qy - qz;
+    let r = q2 * (sx * fp.hx + sy * fp.hy) - qz;
     let axial = szz - sxz * sx - syz * sy;
     let kk = axial + c_h * k.inv_volume * r;
+    let (cq0, cq1, cq2, cq3) = (c_h * q0, c_h * q1, c_h * q2, c_h * q3);
+    let (plus, minus) = (cq0 + cq1, cq0 - cq1);
+    // c_h sum_a q_a G_a at the bottom corners, antisymmetric part.
+    let anti = [plus - cq3, minus + cq3, -(plus + cq3), cq3 - minus];
     let half_v = 0.5 * k.volume_m3;
+    let (hsxz, hsyz) = (half_v * sxz, half_v * syz);
     for c in 0..4 {
-        let anti = q0 * P0[c] + q1 * P1[c] - q3 * P2[c];
-        let sym = q2 * P2[c];
-        let common = 0.5 * (fp.gx[c] * qx + fp.gy[c] * qy);
-        let shear = half_v * (sxz * fp.gx[c] + syz * fp.gy[c]);
-        let d = fp.a[c] * kk - c_h * anti;
-        let s = -shear - c_h * (sym - common);
-        fb[c] = s + d;
-        ft[c] = s - d;
+        let x = (hsxz * fp.gx[c] + hsyz * fp.gy[c]) + cq2 * fp.hc[c];
+        let d = fp.a[c] * kk - anti[c];
+        fb[c] = d - x;
+        ft[c] = -(d + x);
     }
     c_h * power
 }

@@ -17,10 +17,10 @@
 use rayon::prelude::*;
 
 use super::kernel::ColumnFootprint;
-use super::simd::{self, F2};
+use super::simd::{self, F2, F4};
 use super::{column_element, ColumnState, ElementInputs, HexBlock, Partial, SetParams};
 use super::{BlockStep, ElementParams, Kinematics, SolverError};
-use crate::material::{CrushableFoam, Material, SolidMaterial};
+use crate::material::{Material, SolidMaterial};
 use crate::mesh::NodeSet;
 
 /// Stacks per tile (the unit of parallel work and of the fixed summation order).
@@ -245,37 +245,20 @@ fn walk<M: SolidMaterial>(
     acc
 }
 
-/// Walks stack `s` of both sets: its forces `f`, the states of its elements in both sets;
-/// adds its sums to `acc` (set 0, then set 1) and notes the first inverted element.
+/// Walks the stacks of a tile (first stack `s0`) of both sets: their forces `f`, the
+/// states of their elements in both sets; adds the sums to `acc` (stack by stack, set 0
+/// then set 1) and notes the first inverted element.
 trait StackWalker: Sync {
     #[allow(clippy::too_many_arguments)]
-    fn walk(
+    fn walk_tile(
         &self,
-        s: usize,
-        j0: usize,
+        s0: usize,
         f: &mut [f64],
         c0: &mut [ColumnState],
         c1: &mut [ColumnState],
         acc: &mut Partial,
         err: &mut Inverted,
     );
-}
-
-/// Scalar walks of each set (any solid materials).
-struct ScalarWalker<'a, M0, M1> {
-    s0: SetView<'a, M0>,
-    s1: SetView<'a, M1>,
-    st: &'a StackGeometry<'a>,
-}
-
-/// Paired two-lane walks of two foam sets.
-struct PairWalker<'a> {
-    p: simd::PairParams,
-    foams: [&'a CrushableFoam; 2],
-    alive: [&'a [bool]; 2],
-    inv_v0: [&'a [f64]; 2],
-    damper: [&'a [f64]; 2],
-    st: &'a StackGeometry<'a>,
 }
 
 /// What a walker needs of the layout.
@@ -289,11 +272,17 @@ struct StackGeometry<'a> {
     dt: f64,
 }
 
+/// Scalar walks of each set (any solid materials).
+struct ScalarWalker<'a, M0, M1> {
+    s0: SetView<'a, M0>,
+    s1: SetView<'a, M1>,
+    st: &'a StackGeometry<'a>,
+}
+
 impl<M0: SolidMaterial, M1: SolidMaterial> StackWalker for ScalarWalker<'_, M0, M1> {
-    fn walk(
+    fn walk_tile(
         &self,
-        s: usize,
-        j0: usize,
+        s0: usize,
         f: &mut [f64],
         c0: &mut [ColumnState],
         c1: &mut [ColumnState],
@@ -301,48 +290,65 @@ impl<M0: SolidMaterial, M1: SolidMaterial> StackWalker for ScalarWalker<'_, M0, 
         err: &mut Inverted,
     ) {
         let g = self.st;
-        let (fp, b) = (&g.footprint[s], &g.base[s]);
-        let p0 = walk(
-            &self.s0, c0, 0, 0, fp, b, j0, g.levels, g.z, g.vz, g.dt, f, err,
-        );
-        let p1 = walk(
-            &self.s1,
-            c1,
-            1,
-            g.set_nodes,
-            fp,
-            b,
-            j0,
-            g.levels,
-            g.z,
-            g.vz,
-            g.dt,
-            f,
-            err,
-        );
-        acc.add(&p0);
-        acc.add(&p1);
+        let cells = g.levels - 1;
+        let stacks = f
+            .chunks_mut(8 * g.levels)
+            .zip(c0.chunks_mut(cells))
+            .zip(c1.chunks_mut(cells));
+        for (ls, ((f, c0), c1)) in stacks.enumerate() {
+            let s = s0 + ls;
+            let (fp, b, j0) = (&g.footprint[s], &g.base[s], s * cells);
+            let p0 = walk(
+                &self.s0, c0, 0, 0, fp, b, j0, g.levels, g.z, g.vz, g.dt, f, err,
+            );
+            let p1 = walk(
+                &self.s1,
+                c1,
+                1,
+                g.set_nodes,
+                fp,
+                b,
+                j0,
+                g.levels,
+                g.z,
+                g.vz,
+                g.dt,
+                f,
+                err,
+            );
+            acc.add(&p0);
+            acc.add(&p1);
+        }
     }
 }
 
+/// Lane walks of two foam sets: two stacks (four lanes) at a time, a last odd stack with
+/// two lanes.
+struct PairWalker<'a> {
+    p2: simd::LaneParams<F2>,
+    p4: simd::FourParams,
+    avx: bool,
+    sets: [simd::SetArrays<'a>; 2],
+    st: &'a StackGeometry<'a>,
+}
+
 impl PairWalker<'_> {
-    fn set<'b>(&'b self, k: usize, cstate: &'b mut [ColumnState]) -> simd::PairSet<'b> {
-        simd::PairSet {
-            foam: self.foams[k],
-            cstate,
-            alive: self.alive[k],
-            inv_v0: self.inv_v0[k],
-            damper: self.damper[k],
-            offset: k * self.st.set_nodes,
+    /// Adds a lane walk's sums and first errors for `n` stacks, in stack and set order.
+    fn collect(out: simd::LaneOut, n: usize, acc: &mut Partial, err: &mut Inverted) {
+        let (sums, errs) = out;
+        for i in 0..2 * n {
+            acc.add(&sums[i]);
+            if let (None, Some((j, v))) = (*err, errs[i]) {
+                *err = Some((i % 2, j, v));
+            }
         }
     }
 }
 
 impl StackWalker for PairWalker<'_> {
-    fn walk(
+    fn walk_tile(
         &self,
-        s: usize,
-        j0: usize,
+        s0: usize,
         f: &mut [f64],
         c0: &mut [ColumnState],
         c1: &mut [ColumnState],
@@ -350,24 +356,52 @@ impl StackWalker for PairWalker<'_> {
         err: &mut Inverted,
     ) {
         let g = self.st;
-        let (sums, errs) = simd::walk_pair(
-            &self.p,
-            [self.set(0, c0), self.set(1, c1)],
-            &g.footprint[s],
-            &g.base[s],
-            j0,
-            g.levels,
-            g.z,
-            g.vz,
-            g.dt,
-            f,
-        );
-        acc.add(&sums[0]);
-        acc.add(&sums[1]);
-        for (k, e) in errs.into_iter().enumerate() {
-            if let (None, Some((j, v))) = (*err, e) {
-                *err = Some((k, j, v));
+        let cells = g.levels - 1;
+        let n = c0.len() / cells;
+        let mut fs = f.chunks_mut(8 * g.levels);
+        let mut a = c0.chunks_mut(cells);
+        let mut b = c1.chunks_mut(cells);
+        let mut next = |s: usize| {
+            let (f, a, b) = (fs.next(), a.next(), b.next());
+            simd::LaneStack {
+                fp: &g.footprint[s],
+                base: &g.base[s],
+                j0: s * cells,
+                cstate: [a.expect("a stack"), b.expect("a stack")],
+                f: f.expect("a stack"),
             }
+        };
+        let mut ls = 0;
+        while ls + 2 <= n {
+            let s = s0 + ls;
+            let mut pair = [next(s), next(s + 1)];
+            let out = simd::walk_four(
+                &self.p4,
+                &mut pair,
+                &self.sets,
+                g.levels,
+                g.set_nodes,
+                g.z,
+                g.vz,
+                g.dt,
+            );
+            Self::collect(out, 2, acc, err);
+            ls += 2;
+        }
+        if ls < n {
+            let mut one = [next(s0 + ls)];
+            let out = simd::walk_best(
+                self.avx,
+                &self.p2,
+                &mut one,
+                &self.sets,
+                g.levels,
+                g.set_nodes,
+                g.z,
+                g.vz,
+                g.dt,
+            );
+            Self::collect(out, 1, acc, err);
         }
     }
 }
@@ -386,20 +420,7 @@ fn pair_pass<W: StackWalker>(
     let job = |(t, (((f, c0), c1), out)): TileJob<'_>| {
         let mut acc = Partial::default();
         let mut err = None;
-        for ls in 0..c0.len() / cells {
-            let s = t * TILE + ls;
-            let fs = &mut f[ls * 8 * levels..(ls + 1) * 8 * levels];
-            let states = ls * cells..(ls + 1) * cells;
-            walker.walk(
-                s,
-                s * cells,
-                fs,
-                &mut c0[states.clone()],
-                &mut c1[states],
-                &mut acc,
-                &mut err,
-            );
-        }
+        walker.walk_tile(t * TILE, f, c0, c1, &mut acc, &mut err);
         *out = (acc, err);
     };
     let (fchunk, schunk) = (TILE * 8 * levels, TILE * cells);
@@ -467,26 +488,6 @@ fn gather(st: &Layout, forces: &[f64], fz: &mut [f64], parallel: bool) {
             .zip(fz1.chunks_mut(chunk))
             .enumerate()
             .for_each(job);
-    }
-}
-
-/// Lane constants of a pair of foams.
-fn pair_params(foams: [&CrushableFoam; 2], params: &ElementParams, dt: f64) -> simd::PairParams {
-    let [a, b] = foams.map(|m| SetParams::new(m, params));
-    let lanes = |f: fn(&SetParams) -> f64| F2::new(f(&a), f(&b));
-    simd::PairParams {
-        rho: lanes(|p| p.rho),
-        c: lanes(|p| p.c),
-        k_h: lanes(|p| p.k_h),
-        q1: lanes(|p| p.q1),
-        q2: lanes(|p| p.q2),
-        inv_rho_c: lanes(|p| p.inv_rho_c),
-        q1_over_c: lanes(|p| p.q1_over_c),
-        e_dt: F2::new(
-            foams[0].youngs_modulus_pa * dt,
-            foams[1].youngs_modulus_pa * dt,
-        ),
-        tsc: F2::new(foams[0].tension_cutoff_pa, foams[1].tension_cutoff_pa),
     }
 }
 
@@ -600,13 +601,30 @@ impl HexBlock {
             };
         }
         let (sum, err) = match (&b0.material, &b1.material) {
-            (Material::Foam(m0), Material::Foam(m1)) if paired => {
+            (Material::Foam(m0), Material::Foam(m1))
+                if paired && simd::LaneCurve::<F2>::new([m0, m1]).is_some() =>
+            {
+                let sp = [SetParams::new(m0, params), SetParams::new(m1, params)];
                 let walker = PairWalker {
-                    p: pair_params([m0, m1], params, dt_s),
-                    foams: [m0, m1],
-                    alive: [&b0.alive, &b1.alive],
-                    inv_v0: [&b0.inv_v0, &b1.inv_v0],
-                    damper: [&b0.damper, &b1.damper],
+                    p2: simd::LaneParams::new([&sp[0], &sp[1]], [m0, m1], dt_s)
+                        .expect("curves checked above"),
+                    p4: simd::FourParams::new(
+                        simd::LaneParams::<F4>::new([&sp[0], &sp[1]], [m0, m1], dt_s)
+                            .expect("curves checked above"),
+                    ),
+                    avx: simd::avx_available(),
+                    sets: [
+                        simd::SetArrays {
+                            alive: &b0.alive,
+                            inv_v0: &b0.inv_v0,
+                            damper: &b0.damper,
+                        },
+                        simd::SetArrays {
+                            alive: &b1.alive,
+                            inv_v0: &b1.inv_v0,
+                            damper: &b1.damper,
+                        },
+                    ],
                     st: &geometry,
                 };
                 pair_pass(layout, scratch, &walker, &mut b0.cstate, &mut b1.cstate, fz)
