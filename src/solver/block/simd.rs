@@ -320,26 +320,27 @@ mod avx4 {
         type Output = F4x;
         #[inline(always)]
         fn neg(self) -> F4x {
-            F4x(avx!(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))))
+            F4x(avx!(_mm256_xor_pd(self.0, F4x::splat(-0.0).0)))
         }
     }
 
     impl Lanes for F4x {
         type Mask = M4x;
         const N: usize = 4;
+        // Conversions by transmute (plain moves the compiler sees through, no call).
         #[inline(always)]
         fn splat(x: f64) -> Self {
-            F4x(avx!(_mm256_set1_pd(x)))
+            Self::from_array([x; 4])
         }
         #[inline(always)]
         fn from_array(v: [f64; 4]) -> Self {
-            F4x(avx!(_mm256_loadu_pd(v.as_ptr())))
+            // SAFETY: `__m256d` is four f64 lanes, lane 0 first.
+            F4x(unsafe { std::mem::transmute::<[f64; 4], __m256d>(v) })
         }
         #[inline(always)]
         fn to_array(self) -> [f64; 4] {
-            let mut v = [0.0; 4];
-            avx!(_mm256_storeu_pd(v.as_mut_ptr(), self.0));
-            v
+            // SAFETY: as in `from_array`.
+            unsafe { std::mem::transmute::<__m256d, [f64; 4]>(self.0) }
         }
         #[inline(always)]
         fn sqrt(self) -> Self {
@@ -842,20 +843,38 @@ pub(super) fn walk_lanes<V: Lanes>(
         j0[i] = st.j0;
     }
     // Footprint constants per lane.
-    let fpc = |f: &dyn Fn(&ColumnFootprint) -> f64| lanes::<V>(|i| f(stacks[i / 2].fp));
-    let corner = |f: &dyn Fn(&ColumnFootprint, usize) -> f64| -> [V; 4] {
-        std::array::from_fn(|c| lanes::<V>(|i| f(stacks[i / 2].fp, c)))
-    };
-    let fa = corner(&|fp, c| fp.a[c]);
-    let gxh = corner(&|fp, c| fp.gx_half[c]);
-    let gyh = corner(&|fp, c| fp.gy_half[c]);
-    let gx = corner(&|fp, c| fp.gx[c]);
-    let gy = corner(&|fp, c| fp.gy[c]);
-    let hc = corner(&|fp, c| fp.hc[c]);
-    let edge = corner(&|fp, c| fp.edge_m[c]);
-    let hx = fpc(&|fp| fp.hx);
-    let hy = fpc(&|fp| fp.hy);
-    let area_sq = fpc(&|fp| fp.area_sq);
+    macro_rules! corner {
+        ($field:ident) => {{
+            let mut out = [zero; 4];
+            for (c, o) in out.iter_mut().enumerate() {
+                let mut v = [0.0; 4];
+                for (i, x) in v.iter_mut().enumerate().take(V::N) {
+                    *x = stacks[i / 2].fp.$field[c];
+                }
+                *o = V::from_array(v);
+            }
+            out
+        }};
+    }
+    macro_rules! whole {
+        ($field:ident) => {{
+            let mut v = [0.0; 4];
+            for (i, x) in v.iter_mut().enumerate().take(V::N) {
+                *x = stacks[i / 2].fp.$field;
+            }
+            V::from_array(v)
+        }};
+    }
+    let fa = corner!(a);
+    let gxh = corner!(gx_half);
+    let gyh = corner!(gy_half);
+    let gx = corner!(gx);
+    let gy = corner!(gy);
+    let hc = corner!(hc);
+    let edge = corner!(edge_m);
+    let hx = whole!(hx);
+    let hy = whole!(hy);
+    let area_sq = whole!(area_sq);
     // Every index the loop uses is checked here, once, so that the loop reads and writes
     // without checks: nodes `node0[i][c] + 0..levels`, elements `j0[i] + 0..cells`, states
     // `0..cells` and forces `0..8 * levels` of each stack.
@@ -879,16 +898,24 @@ pub(super) fn walk_lanes<V: Lanes>(
         lanes::<V>(|i| unsafe { *arr.get_unchecked(node0[i][c] + l) })
     };
     let elem = |arr: &[f64], i: usize, k: usize| unsafe { *arr.get_unchecked(j0[i] + k) };
-    let mut zb: [V; 4] = std::array::from_fn(|c| load(z, c, 0));
-    let mut vb: [V; 4] = std::array::from_fn(|c| load(vz, c, 0));
+    let mut zb = [zero; 4];
+    let mut vb = [zero; 4];
+    for c in 0..4 {
+        zb[c] = load(z, c, 0);
+        vb[c] = load(vz, c, 0);
+    }
     let mut carry = [zero; 4];
     let (mut internal, mut hourglass, mut damping, mut max_inv_dt) = (zero, zero, zero, zero);
     let mut errs: [Option<(usize, f64)>; 4] = [None; 4];
     let dtv = s(dt);
     let all_lanes = (1u32 << V::N) - 1;
     for k in 0..cells {
-        let zt: [V; 4] = std::array::from_fn(|c| load(z, c, k + 1));
-        let vt: [V; 4] = std::array::from_fn(|c| load(vz, c, k + 1));
+        let mut zt = [zero; 4];
+        let mut vt = [zero; 4];
+        for c in 0..4 {
+            zt[c] = load(z, c, k + 1);
+            vt[c] = load(vz, c, k + 1);
+        }
         let mut alive_bits = 0u32;
         for i in 0..V::N {
             let alive = unsafe { *sets[i % 2].alive.get_unchecked(j0[i] + k) };
@@ -937,7 +964,11 @@ pub(super) fn walk_lanes<V: Lanes>(
                 let p2vm = s(0.5) * patterns(&vs).2;
                 // Material update.
                 let state = |i: usize| unsafe { stacks[i / 2].cstate[i % 2].get_unchecked(k) };
-                let old: [V; 3] = std::array::from_fn(|m| lanes(|i| state(i).stress[m]));
+                let old: [V; 3] = [
+                    lanes(|i| state(i).stress[0]),
+                    lanes(|i| state(i).stress[1]),
+                    lanes(|i| state(i).stress[2]),
+                ];
                 let inv_v0: V = lanes(|i| elem(sets[i % 2].inv_v0, i, k));
                 let sy_curve = p.curve.yield_stress(s(1.0) - vol * inv_v0);
                 let snew = foam_column(old, d, p.e_dt, sy_curve, p.tsc);
