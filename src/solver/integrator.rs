@@ -37,6 +37,9 @@ impl Default for Part {
     }
 }
 
+/// One chunk of the node loop: its index, positions, velocities and partial sums.
+type ChunkJob<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut Part));
+
 /// Advances the nodes one step with the net forces in `nodes.f*`:
 /// `v(n+1/2) = v(n-1/2) + f/m dt` on the free components, the prescribed velocity on
 /// `Prescribed` nodes, zero on fixed components; then `x(n+1) = x(n) + v(n+1/2) dt`.
@@ -72,7 +75,7 @@ pub fn integrate_nodes(
         let mass = &nodes.mass;
         let presc = &nodes.prescribed_velocity;
         let cons = &nodes.constraint;
-        let job = |(c, ((pos, vel), part)): (usize, ((&mut [f64], &mut [f64]), &mut Part))| {
+        let job = |(c, ((pos, vel), part)): ChunkJob<'_>| {
             let mut p = Part::default();
             let first = c * chunk;
             for (l, (x, v)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
