@@ -162,3 +162,70 @@ plots = false
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Ctrl-C (SIGINT) during a plan writes what has been computed, marked incomplete, and exits
+/// with 130.
+#[test]
+fn interrupt_writes_a_partial_report_and_exits_130() {
+    let dir = std::env::temp_dir().join(format!("icecrush-sigint-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_icecrush-impact"))
+        .args([
+            "plan",
+            root.join("scenarios/ship.toml").to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Let the first stage get going, then interrupt it.
+    let csv = dir.join("all_hard.csv");
+    let partial = |d: &std::path::Path| {
+        std::fs::read_dir(d)
+            .map(|r| {
+                r.filter_map(|e| e.ok())
+                    .any(|e| e.file_name().to_string_lossy().contains("all_hard.csv"))
+            })
+            .unwrap_or(false)
+    };
+    let t0 = std::time::Instant::now();
+    while !partial(&dir) && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success(), "could not send SIGINT");
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "exit code {:?}, stderr: {stderr}",
+        out.status.code()
+    );
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("report.json")).expect("report.json after Ctrl-C"),
+    )
+    .unwrap();
+    assert_eq!(report["complete"], serde_json::json!(false));
+    assert!(
+        report["stop_reason"]
+            .as_str()
+            .is_some_and(|r| r.contains("interrupted")),
+        "stop_reason: {}",
+        report["stop_reason"]
+    );
+    let rows = std::fs::read_to_string(&csv)
+        .expect("all_hard.csv after Ctrl-C")
+        .lines()
+        .count();
+    assert!(rows >= 2, "the interrupted stage's CSV holds {rows} lines");
+    let _ = std::fs::remove_dir_all(&dir);
+}
