@@ -170,7 +170,7 @@ fn interrupt_writes_a_partial_report_and_exits_130() {
     let dir = std::env::temp_dir().join(format!("icecrush-sigint-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut child = Command::new(env!("CARGO_BIN_EXE_icecrush-impact"))
+    let child = Command::new(env!("CARGO_BIN_EXE_icecrush-impact"))
         .args([
             "plan",
             root.join("scenarios/ship.toml").to_str().unwrap(),
