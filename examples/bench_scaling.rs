@@ -3,9 +3,56 @@
 //! at most 4.4x.
 //!
 //! `cargo run --release --example bench_scaling -- [STEPS] [THREADS]` (defaults 500, all
-//! cores). Prints one line per size and the ratio.
+//! cores). Prints one line per size and the ratio, then the heap allocations per patch step
+//! (counted by this program's allocator over 200 steps of the small model; expected 0).
 
-use icecrush::workflow::{bench, BenchOptions, BenchResult};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use icecrush::workflow::{bench, bench_stage, build_patch, BenchOptions, BenchResult};
+
+/// The system allocator, counting allocations.
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator unchanged.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Heap allocations per step of `Patch::step` + `apply_due_spalls` (contact active).
+fn allocations_per_step() -> Result<f64, String> {
+    let (_, spec) = bench_stage(0.08).map_err(|e| e.to_string())?;
+    let mut patch = build_patch(&spec).map_err(|e| e.to_string())?;
+    patch.start_plate(-4.0).map_err(|e| e.to_string())?;
+    for _ in 0..500 {
+        patch.step(-4.0).map_err(|e| e.to_string())?;
+    }
+    let steps = 200;
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for _ in 0..steps {
+        patch.step(-0.1).map_err(|e| e.to_string())?;
+        patch.apply_due_spalls(0.0).map_err(|e| e.to_string())?;
+    }
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    if patch.force_n() <= 0.0 {
+        return Err("no contact in the allocation count".into());
+    }
+    Ok((after - before) as f64 / steps as f64)
+}
 
 fn run(size_m: f64, steps: usize, threads: Option<usize>) -> Result<BenchResult, String> {
     let options = BenchOptions {
@@ -66,5 +113,20 @@ fn main() -> std::process::ExitCode {
         "cost per step ratio: {cost_ratio:.2} (target <= {:.2})",
         1.1 * size_ratio
     );
+    let counted = match threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| e.to_string())
+            .and_then(|pool| pool.install(allocations_per_step)),
+        None => allocations_per_step(),
+    };
+    match counted {
+        Ok(a) => println!("heap allocations per patch step: {a:.2}"),
+        Err(e) => {
+            eprintln!("error: {e}");
+            return std::process::ExitCode::FAILURE;
+        }
+    }
     std::process::ExitCode::SUCCESS
 }
