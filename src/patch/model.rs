@@ -4,7 +4,9 @@ use crate::contact::{ContactNode, PlateFacetContact};
 use crate::geometry::{pyramid_set_mesh, FacetId, FacetSet, SetMesh};
 use crate::material::{CrushableFoam, Material};
 use crate::mesh::{Constraint, NodeSet};
-use crate::solver::{EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams};
+use crate::solver::{
+    integrate_nodes, EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams,
+};
 use crate::spall::{SpallRecord, SpallSchedule};
 
 use crate::plate::{CrushingPlate, MindlinPlate, Plate, RigidPlate};
@@ -497,7 +499,12 @@ impl Patch {
             self.steps,
         );
         let (facets, plate_step) = rayon::join(
-            || HexBlock::step_pair(blocks, nodes, dt_prev, dt, params, time_s, steps),
+            || -> Result<_, SolverError> {
+                let s =
+                    HexBlock::compute_pair_forces(blocks, nodes, dt_prev, params, time_s, steps)?;
+                let ns = integrate_nodes(nodes, dt, time_s, steps)?;
+                Ok((s, ns))
+            },
             || {
                 plate.set_prescribed_velocity_all(plate_velocity_m_s);
                 plate.step(dt)
@@ -701,7 +708,6 @@ mod tests {
     use super::*;
     use crate::geometry::{FacetShape, PyramidParams};
     use crate::plate::{PlateMaterial, PlateMesh};
-    use crate::solver::integrate_nodes;
     use crate::spall::{SpallEvent, SpallTrigger};
 
     /// A coarse paper-like patch (elastic plate) with one spall during the run.
@@ -866,9 +872,8 @@ mod tests {
                 let mut blocks = patch.blocks.clone();
                 let mut nodes = patch.nodes.clone();
                 nodes.clear_forces();
-                let (s, _) =
-                    HexBlock::pair_step(&mut blocks, &mut nodes, dt, None, &params, 0.0, 0, paired)
-                        .unwrap();
+                let s = HexBlock::pair_forces(&mut blocks, &mut nodes, dt, &params, 0.0, 0, paired)
+                    .unwrap();
                 out.push((s, nodes.fz, blocks));
             }
             let (a, b) = (&out[0], &out[1]);
@@ -898,44 +903,5 @@ mod tests {
             compared += 1;
         }
         assert_eq!(compared, 4);
-    }
-
-    #[test]
-    fn fused_gather_and_integration_equal_the_separate_passes() {
-        let mut patch = Patch::new(&config()).unwrap();
-        patch.start_plate(-3.0).unwrap();
-        for _ in 0..150 {
-            patch.step(-3.0).unwrap();
-        }
-        let (dt, params) = (patch.dt_prev_s, patch.params.element);
-        let run = |fused: bool| {
-            let mut blocks = patch.blocks.clone();
-            let mut nodes = patch.nodes.clone();
-            nodes.clear_forces();
-            let (s, ns) = if fused {
-                HexBlock::step_pair(&mut blocks, &mut nodes, dt, dt, &params, 0.0, 0).unwrap()
-            } else {
-                let s = HexBlock::compute_pair_forces(&mut blocks, &mut nodes, dt, &params, 0.0, 0)
-                    .unwrap();
-                (s, integrate_nodes(&mut nodes, dt, 0.0, 0).unwrap())
-            };
-            (s, ns, nodes)
-        };
-        let (a, b) = (run(true), run(false));
-        assert_eq!(a.0, b.0, "element sums");
-        assert_eq!(a.2.fz, b.2.fz, "node forces");
-        assert_eq!(a.2.vz, b.2.vz, "node velocities");
-        assert_eq!(a.2.z, b.2.z, "node positions");
-        let (ka, kb) = (a.1.kinetic_j, b.1.kinetic_j);
-        assert!(
-            ka > 0.0 && (ka - kb).abs() <= 1e-12 * kb,
-            "kinetic energy fused {ka} J vs separate {kb} J"
-        );
-        assert!(
-            (a.1.constraint_work_j - b.1.constraint_work_j).abs() <= 1e-12 * kb,
-            "constraint work fused {} J vs separate {} J",
-            a.1.constraint_work_j,
-            b.1.constraint_work_j
-        );
     }
 }

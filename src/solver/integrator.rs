@@ -21,49 +21,10 @@ const MAX_CHUNKS: usize = 256;
 
 /// Partial sums of a chunk: kinetic energy, constraint work and the first non-finite node.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Part {
-    pub ke: f64,
-    pub work: f64,
-    pub bad: usize,
-}
-
-/// Advances one component of node `i`: mass `m`, mask `free` (> 0 when the component is
-/// free), `prescribed` velocity (for a `Prescribed` node, else `None`), net force `f`;
-/// updates the velocity `v` and position `x` and adds to the sums.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn advance(
-    i: usize,
-    m: f64,
-    free: f64,
-    prescribed: Option<f64>,
-    f: f64,
-    x: &mut f64,
-    v: &mut f64,
-    dt: f64,
-    p: &mut Part,
-) {
-    let v_old = *v;
-    let v_new = if free > 0.0 {
-        if m > 0.0 {
-            v_old + f / m * dt
-        } else {
-            0.0
-        }
-    } else {
-        prescribed.unwrap_or(0.0)
-    };
-    if free == 0.0 {
-        // Reaction needed to impose the motion: m a - f.
-        let reaction = m * (v_new - v_old) / dt - f;
-        p.work += reaction * 0.5 * (v_old + v_new) * dt;
-    }
-    p.ke += 0.5 * m * v_old * v_new;
-    *v = v_new;
-    *x += v_new * dt;
-    if !v_new.is_finite() && p.bad == usize::MAX {
-        p.bad = i;
-    }
+struct Part {
+    ke: f64,
+    work: f64,
+    bad: usize,
 }
 
 impl Default for Part {
@@ -111,15 +72,35 @@ pub fn integrate_nodes(
         let mass = &nodes.mass;
         let presc = &nodes.prescribed_velocity;
         let cons = &nodes.constraint;
-        type Job<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut Part));
-        let job = |(c, ((pos, vel), part)): Job<'_>| {
+        let job = |(c, ((pos, vel), part)): (usize, ((&mut [f64], &mut [f64]), &mut Part))| {
             let mut p = Part::default();
             let first = c * chunk;
             for (l, (x, v)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
                 let i = first + l;
-                let prescribed =
-                    (cons[i] == crate::mesh::Constraint::Prescribed).then(|| presc[i][k]);
-                advance(i, mass[i], mask[i], prescribed, force[i], x, v, dt, &mut p);
+                let m = mass[i];
+                let v_old = *v;
+                let v_new = if mask[i] > 0.0 {
+                    if m > 0.0 {
+                        v_old + force[i] / m * dt
+                    } else {
+                        0.0
+                    }
+                } else if cons[i] == crate::mesh::Constraint::Prescribed {
+                    presc[i][k]
+                } else {
+                    0.0
+                };
+                if mask[i] == 0.0 {
+                    // Reaction needed to impose the motion: m a - f.
+                    let reaction = m * (v_new - v_old) / dt - force[i];
+                    p.work += reaction * 0.5 * (v_old + v_new) * dt;
+                }
+                p.ke += 0.5 * m * v_old * v_new;
+                *v = v_new;
+                *x += v_new * dt;
+                if !v_new.is_finite() && p.bad == usize::MAX {
+                    p.bad = i;
+                }
             }
             *part = p;
         };

@@ -4,7 +4,7 @@
 //! `cells` hexahedra whose nodes are `column * levels + level`, and the M1 and M2 sets are
 //! two copies of it (M2's nodes offset by the node count of a set). So
 //! - the footprint constants of a stack serve its `cells` elements in both sets: stored
-//!   once ([`ColumnFootprint`], 31 numbers per stack instead of 29 per element and set);
+//!   once ([`ColumnFootprint`], 22 numbers per stack instead of 29 per element and set);
 //! - walking a stack bottom-up, the top face of an element is the bottom face of the next:
 //!   half the node reads, and the two forces on a shared node level are summed in
 //!   registers;
@@ -21,8 +21,7 @@ use super::simd::{self, F2, F4};
 use super::{column_element, ColumnState, ElementInputs, HexBlock, Partial, SetParams};
 use super::{BlockStep, ElementParams, Kinematics, SolverError};
 use crate::material::{Material, SolidMaterial};
-use crate::mesh::{Constraint, NodeSet};
-use crate::solver::integrator::{advance, integrate_nodes, NodeStep, Part};
+use crate::mesh::NodeSet;
 
 /// Stacks per tile (the unit of parallel work and of the fixed summation order).
 const TILE: usize = 16;
@@ -73,8 +72,6 @@ struct Scratch {
     /// Forces ON the nodes per `(stack, corner, level, set)`, N.
     forces: Vec<f64>,
     tiles: Vec<(Partial, Inverted)>,
-    /// Sums of the node integration per gather chunk.
-    nodes: Vec<Part>,
 }
 
 impl Stacks {
@@ -156,7 +153,6 @@ impl Stacks {
             scratch: Scratch {
                 forces: vec![0.0; stacks * 8 * levels],
                 tiles: vec![(Partial::default(), None); stacks.div_ceil(TILE)],
-                nodes: vec![Part::default(); columns.div_ceil(GATHER_COLUMNS)],
             },
         })
     }
@@ -418,6 +414,7 @@ fn pair_pass<W: StackWalker>(
     walker: &W,
     c0_all: &mut [ColumnState],
     c1_all: &mut [ColumnState],
+    fz: &mut [f64],
 ) -> (Partial, Inverted) {
     let (cells, levels) = (layout.cells, layout.levels);
     let job = |(t, (((f, c0), c1), out)): TileJob<'_>| {
@@ -453,101 +450,45 @@ fn pair_pass<W: StackWalker>(
             first = *e;
         }
     }
+    gather(layout, &st.forces, fz, parallel);
     (total, first)
 }
 
 /// Adds the stack forces to the nodes: each node sums the stacks around its column in the
-/// order of the gather lists. With `dt = Some(..)` (z-only nodes) every node column is then
-/// advanced right away ([`advance`], as [`integrate_nodes`] does) and the sums per chunk of
-/// columns are returned with the first node whose velocity is not finite (`usize::MAX`
-/// for none).
-fn gather(
-    st: &Layout,
-    forces: &[f64],
-    parts: &mut [Part],
-    nodes: &mut NodeSet,
-    dt: Option<f64>,
-    parallel: bool,
-) -> (NodeStep, usize) {
+/// order of the gather lists.
+fn gather(st: &Layout, forces: &[f64], fz: &mut [f64], parallel: bool) {
     let (levels, n) = (st.levels, st.set_nodes);
-    let (z0, z1) = nodes.z.split_at_mut(n);
-    let (v0, v1) = nodes.vz.split_at_mut(n);
-    let (fz0, fz1) = nodes.fz.split_at_mut(n);
-    let (mass, mask, cons, presc) = (
-        &nodes.mass,
-        &nodes.mask[2],
-        &nodes.constraint,
-        &nodes.prescribed_velocity,
-    );
+    let (fz0, fz1) = fz.split_at_mut(n);
     let chunk = GATHER_COLUMNS * levels;
-    type Chunk<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
-    let job = |(t, ((a, b), part)): (usize, ((Chunk<'_>, Chunk<'_>), &mut Part))| {
-        let mut p = Part::default();
-        let ((za, va, fa), (zb, vb, fb)) = (a, b);
-        for lc in 0..fa.len() / levels {
+    let job = |(t, (a, b)): (usize, (&mut [f64], &mut [f64]))| {
+        for lc in 0..a.len() / levels {
             let col = t * GATHER_COLUMNS + lc;
-            let r = lc * levels..(lc + 1) * levels;
-            let (fa, fb) = (&mut fa[r.clone()], &mut fb[r.clone()]);
+            let (a, b) = (
+                &mut a[lc * levels..(lc + 1) * levels],
+                &mut b[lc * levels..(lc + 1) * levels],
+            );
             for &entry in &st.col_entry[st.col_start[col] as usize..st.col_start[col + 1] as usize]
             {
                 let e = entry as usize;
                 let src = &forces[2 * e * levels..2 * (e + 1) * levels];
                 for l in 0..levels {
-                    fa[l] += src[2 * l];
-                    fb[l] += src[2 * l + 1];
-                }
-            }
-            let Some(dt) = dt else { continue };
-            let first = col * levels;
-            for (set, (zs, vs, fs)) in [
-                (0, (&mut za[r.clone()], &mut va[r.clone()], &*fa)),
-                (1, (&mut zb[r.clone()], &mut vb[r.clone()], &*fb)),
-            ] {
-                for l in 0..levels {
-                    let i = set * n + first + l;
-                    let prescribed = (cons[i] == Constraint::Prescribed).then(|| presc[i][2]);
-                    advance(
-                        i, mass[i], mask[i], prescribed, fs[l], &mut zs[l], &mut vs[l], dt, &mut p,
-                    );
+                    a[l] += src[2 * l];
+                    b[l] += src[2 * l + 1];
                 }
             }
         }
-        *part = p;
     };
-    let parts = &mut parts[..n.div_ceil(chunk)];
     if parallel {
-        let a = z0
-            .par_chunks_mut(chunk)
-            .zip(v0.par_chunks_mut(chunk))
-            .zip(fz0.par_chunks_mut(chunk))
-            .map(|((z, v), f)| (z, v, f));
-        let b = z1
-            .par_chunks_mut(chunk)
-            .zip(v1.par_chunks_mut(chunk))
+        fz0.par_chunks_mut(chunk)
             .zip(fz1.par_chunks_mut(chunk))
-            .map(|((z, v), f)| (z, v, f));
-        a.zip(b).zip(parts.par_iter_mut()).enumerate().for_each(job);
+            .enumerate()
+            .for_each(job);
     } else {
-        let a = z0
-            .chunks_mut(chunk)
-            .zip(v0.chunks_mut(chunk))
-            .zip(fz0.chunks_mut(chunk))
-            .map(|((z, v), f)| (z, v, f));
-        let b = z1
-            .chunks_mut(chunk)
-            .zip(v1.chunks_mut(chunk))
+        fz0.chunks_mut(chunk)
             .zip(fz1.chunks_mut(chunk))
-            .map(|((z, v), f)| (z, v, f));
-        a.zip(b).zip(parts.iter_mut()).enumerate().for_each(job);
+            .enumerate()
+            .for_each(job);
     }
-    let mut out = NodeStep::default();
-    let mut bad = usize::MAX;
-    for p in parts.iter() {
-        out.kinetic_j += p.ke;
-        out.constraint_work_j += p.work;
-        bad = bad.min(p.bad);
-    }
-    (out, bad)
 }
 
 impl HexBlock {
@@ -586,54 +527,20 @@ impl HexBlock {
         time_s: f64,
         step: u64,
     ) -> Result<BlockStep, SolverError> {
-        Self::pair_step(blocks, nodes, dt_s, None, params, time_s, step, true).map(|(b, _)| b)
+        Self::pair_forces(blocks, nodes, dt_s, params, time_s, step, true)
     }
 
-    /// [`HexBlock::compute_pair_forces`] with the stress update over `dt_forces_s`, then the
-    /// nodes advanced by `dt_move_s` ([`integrate_nodes`]). A stacked pair on z-only nodes
-    /// advances each node column as soon as its forces are gathered (one pass over the
-    /// nodes instead of two; the energy sums go per chunk of columns).
-    #[allow(clippy::too_many_arguments)]
-    pub fn step_pair(
-        blocks: &mut [HexBlock; 2],
-        nodes: &mut NodeSet,
-        dt_forces_s: f64,
-        dt_move_s: f64,
-        params: &ElementParams,
-        time_s: f64,
-        step: u64,
-    ) -> Result<(BlockStep, NodeStep), SolverError> {
-        let (b, ns) = Self::pair_step(
-            blocks,
-            nodes,
-            dt_forces_s,
-            Some(dt_move_s),
-            params,
-            time_s,
-            step,
-            true,
-        )?;
-        let ns = match ns {
-            Some(ns) => ns,
-            None => integrate_nodes(nodes, dt_move_s, time_s, step)?,
-        };
-        Ok((b, ns))
-    }
-
-    /// The pair pass; `paired` takes four or two foam elements per lane pass (else each set
-    /// is walked on its own, the scalar reference); `dt_move` advances the nodes too when
-    /// the pair is stacked and the nodes move along z only (the node sums are returned).
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn pair_step(
+    /// [`HexBlock::compute_pair_forces`]; `paired` takes two foam elements per two-lane
+    /// pass (else each set is walked on its own, the scalar reference).
+    pub(crate) fn pair_forces(
         blocks: &mut [HexBlock; 2],
         nodes: &mut NodeSet,
         dt_s: f64,
-        dt_move: Option<f64>,
         params: &ElementParams,
         time_s: f64,
         step: u64,
         paired: bool,
-    ) -> Result<(BlockStep, Option<NodeStep>), SolverError> {
+    ) -> Result<BlockStep, SolverError> {
         let stacked = match &blocks[0].stacks {
             Some(st) => {
                 nodes.len() == 2 * st.layout.set_nodes
@@ -645,116 +552,93 @@ impl HexBlock {
         if !stacked {
             let a = blocks[0].compute_forces(nodes, dt_s, params, time_s, step)?;
             let b = blocks[1].compute_forces(nodes, dt_s, params, time_s, step)?;
-            let sum = BlockStep {
+            return Ok(BlockStep {
                 internal_j: a.internal_j + b.internal_j,
                 hourglass_j: a.hourglass_j + b.hourglass_j,
                 damping_j: a.damping_j + b.damping_j,
                 stable_dt_s: a.stable_dt_s.min(b.stable_dt_s),
-            };
-            return Ok((sum, None));
+            });
         }
         let mut stacks = blocks[0].stacks.take().expect("checked above");
         let Stacks { layout, scratch } = &mut *stacks;
         let (first, second) = blocks.split_at_mut(1);
         let (b0, b1) = (&mut first[0], &mut second[0]);
-        let (sum, err) = {
-            let geometry = StackGeometry {
-                footprint: &layout.footprint,
-                base: &layout.base,
-                levels: layout.levels,
-                set_nodes: layout.set_nodes,
-                z: &nodes.z,
-                vz: &nodes.vz,
-                dt: dt_s,
-            };
-            macro_rules! view {
-                ($b:ident, $m:ident) => {
-                    SetView {
-                        mat: $m,
-                        sp: SetParams::new($m, params),
-                        alive: &$b.alive,
-                        inv_v0: &$b.inv_v0,
-                        damper: &$b.damper,
-                    }
-                };
-            }
-            macro_rules! scalar {
-                ($m0:ident, $m1:ident) => {
-                    pair_pass(
-                        layout,
-                        scratch,
-                        &ScalarWalker {
-                            s0: view!(b0, $m0),
-                            s1: view!(b1, $m1),
-                            st: &geometry,
-                        },
-                        &mut b0.cstate,
-                        &mut b1.cstate,
-                    )
-                };
-            }
-            match (&b0.material, &b1.material) {
-                (Material::Foam(m0), Material::Foam(m1))
-                    if paired && simd::LaneCurve::<F2>::new([m0, m1]).is_some() =>
-                {
-                    let sp = [SetParams::new(m0, params), SetParams::new(m1, params)];
-                    let walker = PairWalker {
-                        p2: simd::LaneParams::new([&sp[0], &sp[1]], [m0, m1], dt_s)
-                            .expect("curves checked above"),
-                        p4: simd::FourParams::new(
-                            simd::LaneParams::<F4>::new([&sp[0], &sp[1]], [m0, m1], dt_s)
-                                .expect("curves checked above"),
-                        ),
-                        avx: simd::avx_available(),
-                        sets: [
-                            simd::SetArrays {
-                                alive: &b0.alive,
-                                inv_v0: &b0.inv_v0,
-                                damper: &b0.damper,
-                            },
-                            simd::SetArrays {
-                                alive: &b1.alive,
-                                inv_v0: &b1.inv_v0,
-                                damper: &b1.damper,
-                            },
-                        ],
-                        st: &geometry,
-                    };
-                    pair_pass(layout, scratch, &walker, &mut b0.cstate, &mut b1.cstate)
-                }
-                (Material::Foam(m0), Material::Foam(m1)) => scalar!(m0, m1),
-                (Material::Foam(m0), Material::Elastic(m1)) => scalar!(m0, m1),
-                (Material::Elastic(m0), Material::Foam(m1)) => scalar!(m0, m1),
-                (Material::Elastic(m0), Material::Elastic(m1)) => scalar!(m0, m1),
-                _ => unreachable!("rigid blocks are stepped block by block"),
-            }
+        let (z, vz, fz) = (&nodes.z, &nodes.vz, &mut nodes.fz);
+        let geometry = StackGeometry {
+            footprint: &layout.footprint,
+            base: &layout.base,
+            levels: layout.levels,
+            set_nodes: layout.set_nodes,
+            z,
+            vz,
+            dt: dt_s,
         };
-        let result = match err {
-            Some((set, e, vol)) => Err((set, e, vol)),
-            None => {
-                let dt_move = dt_move.filter(|_| !nodes.any_planar);
-                let parallel = rayon::current_num_threads() > 1;
-                let ns = gather(
+        macro_rules! view {
+            ($b:ident, $m:ident) => {
+                SetView {
+                    mat: $m,
+                    sp: SetParams::new($m, params),
+                    alive: &$b.alive,
+                    inv_v0: &$b.inv_v0,
+                    damper: &$b.damper,
+                }
+            };
+        }
+        macro_rules! scalar {
+            ($m0:ident, $m1:ident) => {
+                pair_pass(
                     layout,
-                    &scratch.forces,
-                    &mut scratch.nodes,
-                    nodes,
-                    dt_move,
-                    parallel,
-                );
-                Ok(dt_move.map(|_| ns))
+                    scratch,
+                    &ScalarWalker {
+                        s0: view!(b0, $m0),
+                        s1: view!(b1, $m1),
+                        st: &geometry,
+                    },
+                    &mut b0.cstate,
+                    &mut b1.cstate,
+                    fz,
+                )
+            };
+        }
+        let (sum, err) = match (&b0.material, &b1.material) {
+            (Material::Foam(m0), Material::Foam(m1))
+                if paired && simd::LaneCurve::<F2>::new([m0, m1]).is_some() =>
+            {
+                let sp = [SetParams::new(m0, params), SetParams::new(m1, params)];
+                let walker = PairWalker {
+                    p2: simd::LaneParams::new([&sp[0], &sp[1]], [m0, m1], dt_s)
+                        .expect("curves checked above"),
+                    p4: simd::FourParams::new(
+                        simd::LaneParams::<F4>::new([&sp[0], &sp[1]], [m0, m1], dt_s)
+                            .expect("curves checked above"),
+                    ),
+                    avx: simd::avx_available(),
+                    sets: [
+                        simd::SetArrays {
+                            alive: &b0.alive,
+                            inv_v0: &b0.inv_v0,
+                            damper: &b0.damper,
+                        },
+                        simd::SetArrays {
+                            alive: &b1.alive,
+                            inv_v0: &b1.inv_v0,
+                            damper: &b1.damper,
+                        },
+                    ],
+                    st: &geometry,
+                };
+                pair_pass(layout, scratch, &walker, &mut b0.cstate, &mut b1.cstate, fz)
             }
+            (Material::Foam(m0), Material::Foam(m1)) => scalar!(m0, m1),
+            (Material::Foam(m0), Material::Elastic(m1)) => scalar!(m0, m1),
+            (Material::Elastic(m0), Material::Foam(m1)) => scalar!(m0, m1),
+            (Material::Elastic(m0), Material::Elastic(m1)) => scalar!(m0, m1),
+            _ => unreachable!("rigid blocks are stepped block by block"),
         };
         b0.stacks = Some(stacks);
-        let ns = result.map_err(|(set, e, vol)| blocks[set].inverted(e, vol, time_s, step))?;
-        if let Some((_, bad)) = ns.filter(|(_, bad)| *bad != usize::MAX) {
-            return Err(SolverError::NonFinite {
-                what: "velocity",
-                node: bad,
-                time_s,
-                step,
-            });
+        if let Some((set, e, vol)) = err {
+            return Err(blocks[set].inverted(e, vol, time_s, step));
         }
-        Ok((sum.block_step(), ns.map(|(ns, _)| ns)))
+        Ok(sum.block_step())
     }
 }
