@@ -72,7 +72,8 @@ pub fn integrate_nodes(
         let mass = &nodes.mass;
         let presc = &nodes.prescribed_velocity;
         let cons = &nodes.constraint;
-        let job = |(c, ((pos, vel), part)): (usize, ((&mut [f64], &mut [f64]), &mut Part))| {
+        type Job<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut Part));
+        let job = |(c, ((pos, vel), part)): Job<'_>| {
             let mut p = Part::default();
             let first = c * chunk;
             for (l, (x, v)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
