@@ -391,3 +391,105 @@ fn time_step_above_stable_is_detected() {
         solver.step(&mut model).expect("stable step must run");
     }
 }
+
+/// The stable step of a crushed element follows the current density (`rho0 V0 / V`, the
+/// lumped masses stay those of the uncrushed element): a column element crushed from `h0`
+/// to `h` has the step `sqrt(h h0) / c0` (not `h / c0`), and that step is sharp: an elastic
+/// column crushed to 40 % of its height vibrates stably at 0.97 of it and blows up at 1.05.
+#[test]
+fn crushed_column_step_follows_the_current_density_and_is_sharp() {
+    let (n, height) = (8usize, 0.08);
+    let (mut nodes, hexes) = box_mesh([1, 1, n], [0.03, 0.03, height], [0.0, 0.0, 0.0]);
+    let nn = nodes.len();
+    nodes.set_constraints(0..nn, Constraint::AlongZ);
+    let bottom: Vec<usize> = (0..nn).filter(|&i| nodes.z[i] < 1e-12).collect();
+    let top: Vec<usize> = (0..nn)
+        .filter(|&i| (nodes.z[i] - height).abs() < 1e-12)
+        .collect();
+    nodes.set_constraints(bottom.iter().copied(), Constraint::Fixed);
+    let (rho0, e_mod): (f64, f64) = (900.0, 9.0e9);
+    let c0 = (e_mod / rho0).sqrt();
+    let mat = Material::Elastic(LinearElastic {
+        density_kg_m3: rho0,
+        youngs_modulus_pa: e_mod,
+        poisson_ratio: 0.0,
+    });
+    let block = HexBlock::new("ice", mat, hexes, Kinematics::Column, &nodes).unwrap();
+    let mut model = Model::new(nodes, vec![block]);
+    let params = SolverParams {
+        element: ElementParams {
+            hourglass_qh: 0.1,
+            bulk_q1: 0.0,
+            bulk_q2: 0.0,
+        },
+        ..Default::default()
+    };
+    let mut solver = ExplicitSolver::new(params, &mut model).unwrap();
+    // Crush to 40 % of the height at 0.2 m/s (ramped over 0.5 ms), then hold the top.
+    let target_z = 0.4 * height;
+    let t0 = solver.time_s;
+    while model.nodes.z[top[0]] > target_z {
+        let ramp = ((solver.time_s - t0) / 5.0e-4).clamp(0.02, 1.0);
+        for &i in &top {
+            model.nodes.prescribe(i, [0.0, 0.0, -0.2 * ramp]);
+        }
+        solver.step(&mut model).unwrap();
+    }
+    for &i in &top {
+        model.nodes.prescribe(i, [0.0, 0.0, 0.0]);
+    }
+    solver.step(&mut model).unwrap();
+    // Element heights along one corner line of nodes.
+    let mut line: Vec<f64> = (0..nn)
+        .filter(|&i| model.nodes.x[i] < 1e-12 && model.nodes.y[i] < 1e-12)
+        .map(|i| model.nodes.z[i])
+        .collect();
+    line.sort_by(f64::total_cmp);
+    let h0 = height / n as f64;
+    let h_min = line
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
+    let expected = (h_min * h0).sqrt() / c0;
+    let stable = solver.stable_dt();
+    assert!(
+        (stable / expected - 1.0).abs() < 0.01,
+        "stable step {stable:.4e} s vs sqrt(h h0)/c0 = {expected:.4e} s (h/c0 = {:.4e} s)",
+        h_min / c0
+    );
+    // Excite the highest mode of the held column and step at a fixed multiple of that step.
+    let inner: Vec<usize> = (0..nn)
+        .filter(|&i| !top.contains(&i) && !bottom.contains(&i))
+        .collect();
+    // Peak kinetic energy over the first and the last 2,000 steps.
+    let run = |factor: f64, steps: usize| -> Result<(f64, f64), SolverError> {
+        let (mut m, mut s) = (model.clone(), solver.clone());
+        for &i in &inner {
+            let level = (m.nodes.z[i] / (0.4 * h0)).round() as i64;
+            m.nodes.vz[i] += if level % 2 == 0 { 1e-3 } else { -1e-3 };
+        }
+        s.params.fixed_dt_s = Some(factor * stable);
+        let (mut first, mut last): (f64, f64) = (0.0, 0.0);
+        for k in 0..steps {
+            s.step(&mut m)?;
+            let ke = m.nodes.kinetic_energy();
+            if k < 2_000 {
+                first = first.max(ke);
+            } else if k >= steps - 2_000 {
+                last = last.max(ke);
+            }
+        }
+        Ok((first, last))
+    };
+    let (first, last) = run(0.97, 20_000).expect("0.97 of the stable step must run");
+    assert!(
+        last < 1.2 * first,
+        "at 0.97 of the stable step the peak kinetic energy grew from {first:.3e} J to {last:.3e} J"
+    );
+    match run(1.05, 5_000) {
+        Err(SolverError::Unstable { .. })
+        | Err(SolverError::NonFinite { .. })
+        | Err(SolverError::Inverted { .. }) => {}
+        other => panic!("1.05 of the crushed column's stable step ran on: {other:?}"),
+    }
+}

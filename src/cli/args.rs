@@ -39,19 +39,19 @@ pub enum Command {
     },
     /// Time the paper-resolution pyramid model and print `key: value` lines.
     Bench {
-        /// Time steps to time (>= 1).
+        /// Time steps to time (>= 1; the figures in reports/benchmarks.md use 2000).
         #[arg(
             long,
             value_name = "N",
-            default_value_t = 200,
+            default_value_t = 2000,
             allow_negative_numbers = true
         )]
         steps: i64,
         /// Worker threads (>= 1; default: all cores).
         #[arg(long, value_name = "T", allow_negative_numbers = true)]
         threads: Option<i64>,
-        /// Mesh density relative to the paper: the facet element size is 0.03 m / S
-        /// (S in (0, 4]; 1 = paper resolution).
+        /// Mesh density relative to the paper: the facet element size is 0.04 m / S
+        /// (S in (0, 4]; 1 = paper resolution, 45,696 hexahedra).
         #[arg(
             long,
             value_name = "S",

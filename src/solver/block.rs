@@ -4,7 +4,7 @@ use crate::element::{self as hex8, ColumnConstants, Hex8};
 use crate::material::{Material, SolidMaterial};
 use crate::mesh::NodeSet;
 
-use super::time_step::{critical_step, element_damping_ratio};
+use super::time_step::{critical_step_at_volume, element_damping_ratio};
 use super::SolverError;
 
 mod kernel;
@@ -440,7 +440,8 @@ impl HexBlock {
             }
             let length = hex8::characteristic_length(&x, vol);
             let xi = element_damping_ratio(a, rho, c, length, tr, params.bulk_q1, params.bulk_q2);
-            out.stable_dt_s = out.stable_dt_s.min(critical_step(length, c, xi));
+            let dt_e = critical_step_at_volume(length, c, xi, vol / self.v0[e]);
+            out.stable_dt_s = out.stable_dt_s.min(dt_e);
         }
         Ok(out)
     }
@@ -559,7 +560,9 @@ pub(crate) fn column_element<M: SolidMaterial>(
     let c_h = sp.k_h * l * l;
     acc.hourglass_j += kernel::forces(fp, &k, &total, c_h, fb, ft) * dt;
     let inv_l = kernel::inverse_length(fp, &k);
-    let w = kernel::inverse_critical_step(inv_l, sp.c, a * sp.inv_rho_c, d[0], sp.q1_over_c, sp.q2);
+    let root_ratio = (vol * inputs.inv_v0).sqrt();
+    let (c, a_rc) = (sp.c, a * sp.inv_rho_c);
+    let w = kernel::inverse_critical_step(inv_l, c, a_rc, d[0], sp.q1_over_c, sp.q2, root_ratio);
     acc.max_inv_dt = acc.max_inv_dt.max(w);
     Ok(())
 }

@@ -14,4 +14,4 @@ pub use error::SolverError;
 pub use integrator::{integrate_nodes, NodeStep};
 pub(crate) use model::check_energy;
 pub use model::{ExplicitSolver, Model, SolverParams, StepReport};
-pub use time_step::{critical_step, element_damping_ratio};
+pub use time_step::{critical_step, critical_step_at_volume, element_damping_ratio};

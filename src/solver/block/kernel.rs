@@ -230,9 +230,11 @@ pub(crate) fn fast_cbrt(x: f64) -> f64 {
 }
 
 /// Inverse of the critical step of an element, `1/dt = (c/L) / (sqrt(1 + xi^2) - xi)
-/// = (c/L) (xi + sqrt(1 + xi^2))`, 1/s, for the damping ratio `xi` of
-/// [`crate::solver::element_damping_ratio`]: the damper `a` (Pa s) plus the bulk viscosity
-/// (`q1`, `q2`) at the volume rate `trace_rate` (1/s).
+/// = (c/L) (xi + sqrt(1 + xi^2))`, 1/s, at the current density: the wave speed is
+/// `c = c0 s` and the damping ratio `xi = s xi0`, with `s = sqrt(V / V0)` (`root_volume_ratio`)
+/// and `xi0` the ratio of [`crate::solver::element_damping_ratio`] at the reference density
+/// (the damper `a`, Pa s, plus the bulk viscosity `q1`, `q2` at the volume rate
+/// `trace_rate`, 1/s). See [`crate::solver::critical_step_at_volume`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn inverse_critical_step(
@@ -242,12 +244,14 @@ pub(crate) fn inverse_critical_step(
     trace_rate: f64,
     q1_over_c: f64,
     q2: f64,
+    root_volume_ratio: f64,
 ) -> f64 {
     let mut xi = damper_over_rho_c * inv_l + q2;
     if trace_rate < 0.0 {
         xi += q1_over_c * (-trace_rate) / inv_l;
     }
-    c * inv_l * (xi + (1.0 + xi * xi).sqrt())
+    let xi = xi * root_volume_ratio;
+    root_volume_ratio * c * inv_l * (xi + (1.0 + xi * xi).sqrt())
 }
 
 #[cfg(test)]
@@ -257,7 +261,7 @@ mod tests {
         column_characteristic_length, column_force_into, column_hourglass_add, column_kinematics,
         Hex8,
     };
-    use crate::solver::{critical_step, element_damping_ratio};
+    use crate::solver::{critical_step_at_volume, element_damping_ratio};
 
     /// A distorted column element: skewed footprint, sloped bottom and top.
     fn element(skew: f64) -> Hex8 {
@@ -339,10 +343,13 @@ mod tests {
             // Stable step of the reference formula.
             let (a, rho, c, q1, q2) = (350.0, 900.0, 3162.0, 1.5, 0.06);
             for trace in [-40.0, 0.0, 25.0] {
-                let xi = element_damping_ratio(a, rho, c, l_ref, trace, q1, q2);
-                let dt_ref = critical_step(l_ref, c, xi);
-                let dt = 1.0 / inverse_critical_step(inv_l, c, a / (rho * c), trace, q1 / c, q2);
-                close(dt, dt_ref, dt_ref, "critical step");
+                for ratio in [1.0, 0.3, 1.2] {
+                    let xi = element_damping_ratio(a, rho, c, l_ref, trace, q1, q2);
+                    let dt_ref = critical_step_at_volume(l_ref, c, xi, ratio);
+                    let s = ratio.sqrt();
+                    let w = inverse_critical_step(inv_l, c, a / (rho * c), trace, q1 / c, q2, s);
+                    close(1.0 / w, dt_ref, dt_ref, "critical step");
+                }
             }
         }
     }

@@ -1043,8 +1043,9 @@ pub(super) fn walk_lanes<V: Lanes>(
                 let largest = V::select((side * side).ge(cap_sq), side, cap_sq.sqrt());
                 let inv_l = largest * inv_v;
                 let xi0 = a * p.inv_rho_c * inv_l + p.q2;
-                let xi = V::select(compress, xi0 + p.q1_over_c * (-d[0]) / inv_l, xi0);
-                let w = p.c * inv_l * (xi + (s(1.0) + xi * xi).sqrt());
+                let root_ratio = (vol * inv_v0).sqrt();
+                let xi = V::select(compress, xi0 + p.q1_over_c * (-d[0]) / inv_l, xi0) * root_ratio;
+                let w = root_ratio * p.c * inv_l * (xi + (s(1.0) + xi * xi).sqrt());
                 max_inv_dt = max_inv_dt.max(keep(w));
             }
         }
