@@ -80,9 +80,9 @@ impl Column {
     /// 0.5 ms so no stress wave of size rho c v rings through the column.
     fn run_to_strain(&mut self, target: f64, rate: f64) {
         let dir = if target > self.strain() { -1.0 } else { 1.0 };
-        let t0 = self.solver.time_s;
+        let t0 = self.solver.time_s();
         while (target - self.strain()) * -dir > 0.0 {
-            let ramp = ((self.solver.time_s - t0) / 5.0e-4).min(1.0);
+            let ramp = ((self.solver.time_s() - t0) / 5.0e-4).min(1.0);
             self.drive(dir * rate * ramp.max(0.02));
             self.solver.step(&mut self.model).unwrap();
         }
@@ -256,10 +256,10 @@ fn elastic_bar_wave_arrives_at_l_over_c() {
     // The free far end jumps to twice the particle velocity; arrival = first time it reaches
     // half of that (the middle of the front).
     let mut arrival = None;
-    while solver.time_s < 2.0 * length / c {
+    while solver.time_s() < 2.0 * length / c {
         solver.step(&mut model).unwrap();
         if model.nodes.vz[far[0]] >= 1.0 {
-            arrival = Some(solver.time_s);
+            arrival = Some(solver.time_s());
             break;
         }
     }
@@ -316,7 +316,7 @@ fn undamped_vibration_conserves_energy() {
         let e0 = solver.energy.initial_j;
         let mut worst: f64 = 0.0;
         let mut worst_balance: f64 = 0.0;
-        while solver.time_s < 6.0e-3 {
+        while solver.time_s() < 6.0e-3 {
             solver.step(&mut model).unwrap();
             let e = &solver.energy;
             worst = worst.max(((e.kinetic_j + e.internal_j - e0) / e0).abs());
@@ -427,9 +427,9 @@ fn crushed_column_step_follows_the_current_density_and_is_sharp() {
     let mut solver = ExplicitSolver::new(params, &mut model).unwrap();
     // Crush to 40 % of the height at 0.2 m/s (ramped over 0.5 ms), then hold the top.
     let target_z = 0.4 * height;
-    let t0 = solver.time_s;
+    let t0 = solver.time_s();
     while model.nodes.z[top[0]] > target_z {
-        let ramp = ((solver.time_s - t0) / 5.0e-4).clamp(0.02, 1.0);
+        let ramp = ((solver.time_s() - t0) / 5.0e-4).clamp(0.02, 1.0);
         for &i in &top {
             model.nodes.prescribe(i, [0.0, 0.0, -0.2 * ramp]);
         }

@@ -5,7 +5,7 @@ use crate::geometry::{pyramid_set_mesh, FacetId, FacetSet, SetMesh};
 use crate::material::{CrushableFoam, Material};
 use crate::mesh::{Constraint, NodeSet};
 use crate::solver::{
-    integrate_nodes, EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams,
+    integrate_nodes, EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams, StepClock,
 };
 use crate::spall::{SpallRecord, SpallSchedule};
 
@@ -73,12 +73,8 @@ pub struct Patch {
     dead: [Vec<[bool; 4]>; 2],
     params: SolverParams,
     contact_penalty: f64,
-    pub time_s: f64,
-    pub steps: u64,
     pub energy: EnergyAccount,
-    dt_prev_s: f64,
-    dt_next_s: f64,
-    stable_dt_s: f64,
+    clock: StepClock,
     plate_dt_s: f64,
     contact_dt_s: f64,
     last_force_n: f64,
@@ -244,12 +240,8 @@ impl Patch {
             dead: [vec![[false; 4]; layers], vec![[false; 4]; layers]],
             params: config.solver,
             contact_penalty: config.contact_penalty,
-            time_s: 0.0,
-            steps: 0,
             energy: EnergyAccount::default(),
-            dt_prev_s: 0.0,
-            dt_next_s: 0.0,
-            stable_dt_s: f64::INFINITY,
+            clock: StepClock::start(f64::INFINITY, &config.solver),
             plate_dt_s,
             contact_dt_s: f64::INFINITY,
             last_force_n: 0.0,
@@ -273,11 +265,8 @@ impl Patch {
             0,
         )?
         .stable_dt_s;
-        patch.stable_dt_s = stable.min(patch.plate_dt_s).min(patch.contact_dt_s);
-        patch.dt_next_s = patch
-            .params
-            .fixed_dt_s
-            .unwrap_or(patch.params.safety * patch.stable_dt_s);
+        let stable = stable.min(patch.plate_dt_s).min(patch.contact_dt_s);
+        patch.clock = StepClock::start(stable, &patch.params);
         patch.energy.kinetic_j = patch.nodes.kinetic_energy();
         patch.energy.initial_j = patch.energy.kinetic_j;
         Ok(patch)
@@ -307,7 +296,7 @@ impl Patch {
     /// with the hull already moving; an indentation test with the plate at its rate), so no
     /// start-up jolt rings through the plate. Its kinetic energy joins the initial energy.
     pub fn start_plate(&mut self, vz_m_s: f64) -> Result<(), SolverError> {
-        if self.steps > 0 {
+        if self.clock.steps > 0 {
             return Err(SolverError::Setup(
                 "the plate can only be started before the first step".into(),
             ));
@@ -324,13 +313,23 @@ impl Patch {
         Ok(())
     }
 
+    /// Time, s.
+    pub fn time_s(&self) -> f64 {
+        self.clock.time_s
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.clock.steps
+    }
+
     /// The step the next call will take, s.
     pub fn next_dt(&self) -> f64 {
-        self.dt_next_s
+        self.clock.dt_next_s
     }
 
     pub fn stable_dt(&self) -> f64 {
-        self.stable_dt_s
+        self.clock.stable_dt_s
     }
 
     /// Height of the apex above the patch origin, m.
@@ -459,7 +458,7 @@ impl Patch {
     pub fn apply_due_spalls(&mut self, penetration_m: f64) -> Result<usize, SolverError> {
         if self
             .schedule
-            .take_due(self.time_s, penetration_m)
+            .take_due(self.clock.time_s, penetration_m)
             .is_empty()
         {
             return Ok(0);
@@ -487,7 +486,7 @@ impl Patch {
             self.records.push(SpallRecord {
                 event: ev,
                 trigger: event.trigger,
-                time_s: self.time_s,
+                time_s: self.clock.time_s,
                 penetration_m,
                 force_before_n: self.last_force_n,
                 facets: event.kill.clone(),
@@ -501,7 +500,8 @@ impl Patch {
     /// towards the ice). Spalls are not applied here: call [`Patch::apply_due_spalls`] with
     /// the penetration after the step.
     pub fn step(&mut self, plate_velocity_m_s: f64) -> Result<PatchStep, SolverError> {
-        let dt = self.dt_next_s;
+        let clock = self.clock;
+        let dt = clock.dt_next_s;
         self.nodes.clear_forces();
         self.plate.begin_step();
         // Contact first: it reads the positions of the facet nodes and the plate at the start
@@ -509,10 +509,10 @@ impl Patch {
         let c = self.contact.apply(&mut self.nodes, &mut self.plate);
         let (blocks, nodes, plate) = (&mut self.blocks, &mut self.nodes, &mut self.plate);
         let (dt_prev, params, time_s, steps) = (
-            self.dt_prev_s,
+            clock.dt_prev_s,
             &self.params.element,
-            self.time_s,
-            self.steps,
+            clock.time_s,
+            clock.steps,
         );
         let (facets, plate_step) = rayon::join(
             || -> Result<_, SolverError> {
@@ -531,38 +531,23 @@ impl Patch {
         self.energy.internal_j += s.internal_j;
         self.energy.hourglass_j += s.hourglass_j;
         self.energy.damping_j += s.damping_j;
-        let stable = s.stable_dt_s;
         self.energy.kinetic_j = ns.kinetic_j;
         // The plate's integrator conserves its energy exactly up to the work done on it.
         self.energy.plate_j =
             self.plate_e0_j + self.plate.prescribed_work() + self.plate.external_work();
         self.energy.contact_j = c.energy_j;
         self.energy.external_work_j += ns.constraint_work_j + ps.prescribed_work_j;
-        self.time_s += dt;
-        self.steps += 1;
-        self.dt_prev_s = dt;
         self.last_force_n = c.force_n;
-        let stable = stable.min(self.plate_dt_s).min(self.contact_dt_s);
-        self.stable_dt_s = stable;
-        crate::solver::check_energy(
-            &self.energy,
-            self.params.instability_threshold,
-            self.time_s,
-            self.steps,
-            dt,
-            stable,
-        )?;
-        self.dt_next_s = self
-            .params
-            .fixed_dt_s
-            .unwrap_or(self.params.safety * stable);
+        let stable = s.stable_dt_s.min(self.plate_dt_s).min(self.contact_dt_s);
+        self.clock
+            .close_step(dt, stable, &self.energy, &self.params)?;
         let centroid_m = if c.force_n > 0.0 {
             [c.moment_nm[1] / c.force_n, c.moment_nm[0] / c.force_n]
         } else {
             [0.0; 2]
         };
         Ok(PatchStep {
-            time_s: self.time_s,
+            time_s: self.clock.time_s,
             dt_s: dt,
             force_n: c.force_n,
             centroid_m,
@@ -594,7 +579,7 @@ impl Patch {
     pub fn sample(&mut self) -> PatchSample {
         self.classify_plan();
         let mut s = PatchSample {
-            time_s: self.time_s,
+            time_s: self.clock.time_s,
             force_n: self.last_force_n,
             plate_centre_m: self.plate.centre_displacement(),
             energy: self.energy,
@@ -662,7 +647,7 @@ impl Patch {
             .collect();
         PressureMap {
             stage: stage.to_string(),
-            time_s: self.time_s,
+            time_s: self.clock.time_s,
             x0_m: -half,
             y0_m: -half,
             dx_m: d,
@@ -897,7 +882,7 @@ mod tests {
             if k % 60 != 59 {
                 continue;
             }
-            let dt = patch.dt_prev_s;
+            let dt = patch.clock.dt_prev_s;
             let params = patch.params.element;
             let mut out = Vec::new();
             for paired in [true, false] {

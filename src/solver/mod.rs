@@ -2,6 +2,7 @@
 //! the stable time step and instability detection.
 
 mod block;
+mod clock;
 mod energy;
 mod error;
 mod integrator;
@@ -9,9 +10,9 @@ mod model;
 mod time_step;
 
 pub use block::{BlockStep, ElementParams, HexBlock, Kinematics};
+pub use clock::StepClock;
 pub use energy::EnergyAccount;
 pub use error::SolverError;
 pub use integrator::{integrate_nodes, NodeStep};
-pub(crate) use model::check_energy;
 pub use model::{ExplicitSolver, Model, SolverParams, StepReport};
 pub use time_step::{critical_step, critical_step_at_volume, element_damping_ratio};

@@ -3,7 +3,7 @@
 
 use crate::mesh::NodeSet;
 
-use super::{integrate_nodes, ElementParams, EnergyAccount, HexBlock, SolverError};
+use super::{integrate_nodes, ElementParams, EnergyAccount, HexBlock, SolverError, StepClock};
 
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,45 +75,8 @@ pub struct StepReport {
 #[derive(Debug, Clone)]
 pub struct ExplicitSolver {
     pub params: SolverParams,
-    pub time_s: f64,
-    pub steps: u64,
     pub energy: EnergyAccount,
-    /// Step used to move the nodes last (the strain increment of the next stress update), s.
-    dt_prev_s: f64,
-    /// Step to use next, s.
-    dt_next_s: f64,
-    stable_dt_s: f64,
-}
-
-/// Energy-based instability check shared by every stepping loop: a total energy that grows
-/// beyond `threshold` of the reference is instability.
-pub(crate) fn check_energy(
-    energy: &EnergyAccount,
-    threshold: f64,
-    time_s: f64,
-    step: u64,
-    dt_s: f64,
-    stable_dt_s: f64,
-) -> Result<(), SolverError> {
-    // The first steps carry start-up transients of tiny energies (a prescribed velocity
-    // switched on, say); a real instability grows exponentially and is caught right after.
-    const WARM_UP_STEPS: u64 = 2;
-    let err = energy.balance_error();
-    let nonfinite = !energy.total_j().is_finite() || !err.is_finite();
-    if nonfinite || (step > WARM_UP_STEPS && err > threshold) {
-        return Err(SolverError::Unstable {
-            error_pct: if err.is_finite() {
-                100.0 * err
-            } else {
-                f64::INFINITY
-            },
-            time_s,
-            step,
-            dt_s,
-            stable_dt_s,
-        });
-    }
-    Ok(())
+    clock: StepClock,
 }
 
 impl ExplicitSolver {
@@ -143,90 +106,70 @@ impl ExplicitSolver {
             initial_j: model.nodes.kinetic_energy(),
             ..Default::default()
         };
-        let dt_next_s = params.fixed_dt_s.unwrap_or(params.safety * stable);
         Ok(ExplicitSolver {
+            clock: StepClock::start(stable, &params),
             params,
-            time_s: 0.0,
-            steps: 0,
             energy,
-            dt_prev_s: 0.0,
-            dt_next_s,
-            stable_dt_s: stable,
         })
+    }
+
+    /// Time, s.
+    pub fn time_s(&self) -> f64 {
+        self.clock.time_s
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.clock.steps
     }
 
     /// The step the next call to [`ExplicitSolver::step`] will take, s.
     pub fn next_dt(&self) -> f64 {
-        self.dt_next_s
+        self.clock.dt_next_s
     }
 
     /// The stable step of the current configuration (no safety factor), s.
     pub fn stable_dt(&self) -> f64 {
-        self.stable_dt_s
+        self.clock.stable_dt_s
     }
 
     /// One central-difference step.
     pub fn step(&mut self, model: &mut Model) -> Result<StepReport, SolverError> {
-        let dt = self.dt_next_s;
+        let c = self.clock;
+        let dt = c.dt_next_s;
         let nodes = &mut model.nodes;
         nodes.clear_forces();
         let mut stable = f64::INFINITY;
         for b in &mut model.blocks {
-            let s = b.compute_forces(
-                nodes,
-                self.dt_prev_s,
-                &self.params.element,
-                self.time_s,
-                self.steps,
-            )?;
+            let s =
+                b.compute_forces(nodes, c.dt_prev_s, &self.params.element, c.time_s, c.steps)?;
             self.energy.internal_j += s.internal_j;
             self.energy.hourglass_j += s.hourglass_j;
             self.energy.damping_j += s.damping_j;
             stable = stable.min(s.stable_dt_s);
         }
-        let mut load_work = 0.0;
+        // Work of the loads with the mid-step velocity: dt/2 (f.v(n-1/2) + f.v(n+1/2)).
+        let load_power = |nodes: &NodeSet| -> f64 {
+            let mut p = 0.0;
+            for &(n, f) in &model.loads {
+                p += f[0] * nodes.vx[n] + f[1] * nodes.vy[n] + f[2] * nodes.vz[n];
+            }
+            p
+        };
         for &(n, f) in &model.loads {
             nodes.fx[n] += f[0];
             nodes.fy[n] += f[1];
             nodes.fz[n] += f[2];
         }
-        let v_before: Vec<[f64; 3]> = if model.loads.is_empty() {
-            Vec::new()
-        } else {
-            model
-                .loads
-                .iter()
-                .map(|&(n, _)| [nodes.vx[n], nodes.vy[n], nodes.vz[n]])
-                .collect()
-        };
-        let ns = integrate_nodes(nodes, dt, self.time_s, self.steps)?;
-        for (k, &(n, f)) in model.loads.iter().enumerate() {
-            let vb = v_before[k];
-            let va = [nodes.vx[n], nodes.vy[n], nodes.vz[n]];
-            for c in 0..3 {
-                load_work += f[c] * 0.5 * (vb[c] + va[c]) * dt;
-            }
-        }
+        let power_before = load_power(nodes);
+        let ns = integrate_nodes(nodes, dt, c.time_s, c.steps)?;
+        let load_work = 0.5 * dt * (power_before + load_power(nodes));
         self.energy.kinetic_j = ns.kinetic_j;
         self.energy.external_work_j += ns.constraint_work_j + load_work;
-        self.time_s += dt;
-        self.steps += 1;
-        self.dt_prev_s = dt;
-        self.stable_dt_s = stable;
-        check_energy(
-            &self.energy,
-            self.params.instability_threshold,
-            self.time_s,
-            self.steps,
-            dt,
-            stable,
-        )?;
-        self.dt_next_s = self
-            .params
-            .fixed_dt_s
-            .unwrap_or(self.params.safety * stable);
+        self.clock
+            .close_step(dt, stable, &self.energy, &self.params)?;
         Ok(StepReport {
-            time_s: self.time_s,
+            time_s: self.clock.time_s,
             dt_s: dt,
             stable_dt_s: stable,
         })

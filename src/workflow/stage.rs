@@ -306,7 +306,7 @@ pub fn run_stage(
     loop {
         if cancel.load(Ordering::Relaxed) {
             r.end = StageEnd::Cancelled {
-                time_s: patch.time_s,
+                time_s: patch.time_s(),
             };
             break;
         }
@@ -315,7 +315,7 @@ pub fn run_stage(
             Err(e) => {
                 r.end = StageEnd::Failed {
                     message: e.to_string(),
-                    time_s: patch.time_s,
+                    time_s: patch.time_s(),
                 };
                 break;
             }
@@ -323,7 +323,7 @@ pub fn run_stage(
         if let Err(e) = driver.advance(step.dt_s, step.force_n, step.centroid_m) {
             r.end = StageEnd::Failed {
                 message: e,
-                time_s: patch.time_s,
+                time_s: patch.time_s(),
             };
             break;
         }
@@ -344,7 +344,7 @@ pub fn run_stage(
             r.penetration_at_peak_m = pen;
         }
         r.max_penetration_m = r.max_penetration_m.max(pen);
-        let t = patch.time_s;
+        let t = patch.time_s();
         let end = driver.finished(t, f);
         if t >= next_sample || end.is_some() {
             record(&mut patch, driver, step.dt_s, &mut r, &mut row);
@@ -380,7 +380,7 @@ pub fn run_stage(
         if let Err(e) = patch.apply_due_spalls(pen) {
             r.end = StageEnd::Failed {
                 message: e.to_string(),
-                time_s: patch.time_s,
+                time_s: patch.time_s(),
             };
             break;
         }
@@ -398,10 +398,10 @@ pub fn run_stage(
         let dt = patch.next_dt();
         record(&mut patch, driver, dt, &mut r, &mut row);
     }
-    r.time_s = patch.time_s;
-    r.steps = patch.steps;
-    r.mean_dt_s = if patch.steps > 0 {
-        dt_sum / patch.steps as f64
+    r.time_s = patch.time_s();
+    r.steps = patch.steps();
+    r.mean_dt_s = if patch.steps() > 0 {
+        dt_sum / patch.steps() as f64
     } else {
         0.0
     };
@@ -424,7 +424,7 @@ pub fn run_stage(
     };
     r.spalls = patch.spall_records().to_vec();
     r.wall_time_s = wall.elapsed().as_secs_f64();
-    progress.advance(patch.time_s);
+    progress.advance(patch.time_s());
     progress.stage_finished(&spec.name);
     r
 }
