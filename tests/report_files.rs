@@ -191,6 +191,7 @@ fn report(series: &[(String, Series)], maps: &[PressureMap], complete: bool) -> 
                         .map(|(i, &t)| SpallRecord {
                             time_s: t,
                             penetration_m: penetration_at(st, t),
+                            force_before_n: 1.0e6 * (i + 1) as f64,
                             facets: vec![format!("M1 L{} Q{}", i / 4 + 1, i % 4)],
                             scheduled_depth_m: Some(penetration_at(st, t) * 0.99),
                             scheduled_time_s: None,
@@ -494,7 +495,7 @@ fn export_all_writes_every_file_readably() {
         "| Hexahedra | Shells | Nodes |",
         "| Stage | Peak force (MN) | Time of peak (s) | Impulse (MN s) | Duration (s) | Max penetration (m) |",
         "| all_hard | 12.000 |",
-        "| # | Time (s) | Penetration (m) | Scheduled depth (m) |",
+        "| # | Time (s) | Penetration (m) | Force before (MN) | Scheduled depth (m) |",
         "| M1 L1 Q0 |",
         "| Stage | Initial kinetic (kJ) | Crushing (kJ) | Damping (kJ) | Rebound (kJ) |",
         "| Pressure-area fit p0 (MPa) | 3.000 |",
@@ -675,6 +676,7 @@ fn degenerate_inputs_still_give_valid_figures() {
                 spalls: vec![SpallRecord {
                     time_s: 0.05,
                     penetration_m: f64::NAN,
+                    force_before_n: f64::NAN,
                     facets: vec!["M2 L3 Q1".into()],
                     scheduled_depth_m: None,
                     scheduled_time_s: Some(0.05),
@@ -721,7 +723,7 @@ fn degenerate_inputs_still_give_valid_figures() {
         "fence must differ from backticks in the scenario"
     );
     assert!(
-        md.contains("| 1 | 0.0500 | n/a | - | 0.05000 | M2 L3 Q1 |"),
+        md.contains("| 1 | 0.0500 | n/a | n/a | - | 0.05000 | M2 L3 Q1 |"),
         "{md}"
     );
     let back = read_report(&dir.join("report.json")).unwrap();

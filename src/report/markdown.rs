@@ -176,16 +176,17 @@ fn spall_section(out: &mut String, r: &Report) {
         }
         let _ = writeln!(
             out,
-            "| # | Time (s) | Penetration (m) | Scheduled depth (m) | Scheduled time (s) | Facets killed |"
+            "| # | Time (s) | Penetration (m) | Force before (MN) | Scheduled depth (m) | Scheduled time (s) | Facets killed |"
         );
-        let _ = writeln!(out, "|---:|---:|---:|---:|---:|---|");
+        let _ = writeln!(out, "|---:|---:|---:|---:|---:|---:|---|");
         for (i, sp) in s.spalls.iter().enumerate() {
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} |",
                 i + 1,
                 num(sp.time_s, 4),
                 num(sp.penetration_m, 4),
+                num(sp.force_before_n * 1e-6, 3),
                 opt(sp.scheduled_depth_m),
                 opt(sp.scheduled_time_s),
                 cell(&sp.facets.join(", ")),

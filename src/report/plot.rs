@@ -394,6 +394,68 @@ struct LineChart {
     y_zero: bool,
 }
 
+/// The data ranges of a chart and the size of its plotting area in pixels: dashes are laid
+/// out here in pixels and mapped back to data, each dash a segment inside the ranges.
+struct Frame {
+    x0: f64,
+    y0: f64,
+    /// Pixels per data unit along x and y.
+    sx: f64,
+    sy: f64,
+}
+
+impl Frame {
+    fn new(xr: &Range<f64>, yr: &Range<f64>, (w, h): (u32, u32)) -> Self {
+        let scale = |r: &Range<f64>, px: u32| {
+            let span = r.end - r.start;
+            if span > 0.0 {
+                f64::from(px.max(1)) / span
+            } else {
+                1.0
+            }
+        };
+        Frame {
+            x0: xr.start,
+            y0: yr.start,
+            sx: scale(xr, w),
+            sy: scale(yr, h),
+        }
+    }
+
+    /// The dashes (`on_px` drawn, `off_px` skipped, pixels) along the polyline `points`.
+    fn dashes(&self, points: &[(f64, f64)], on_px: f64, off_px: f64) -> Vec<[(f64, f64); 2]> {
+        let to_px = |p: &(f64, f64)| ((p.0 - self.x0) * self.sx, (p.1 - self.y0) * self.sy);
+        let to_data = |(u, v): (f64, f64)| (self.x0 + u / self.sx, self.y0 + v / self.sy);
+        let period = on_px + off_px;
+        let mut out = Vec::new();
+        // Distance along the pattern at the start of the current segment, px.
+        let mut phase = 0.0f64;
+        for w in points.windows(2) {
+            let (a, b) = (to_px(&w[0]), to_px(&w[1]));
+            let len = (b.0 - a.0).hypot(b.1 - a.1);
+            if !(len.is_finite() && len > 0.0) {
+                continue;
+            }
+            let at = |t: f64| to_data((a.0 + (b.0 - a.0) * t / len, a.1 + (b.1 - a.1) * t / len));
+            let mut t = 0.0;
+            while t < len {
+                let in_period = phase.rem_euclid(period);
+                if in_period < on_px {
+                    let end = (t + on_px - in_period).min(len);
+                    out.push([at(t), at(end)]);
+                    phase += end - t;
+                    t = end;
+                } else {
+                    let end = (t + period - in_period).min(len);
+                    phase += end - t;
+                    t = end;
+                }
+            }
+        }
+        out
+    }
+}
+
 fn draw_line_chart(root: &Area<'_>, c: &LineChart) -> Result<(), String> {
     let xr = axis_range(
         c.curves
@@ -434,24 +496,25 @@ fn draw_line_chart(root: &Area<'_>, c: &LineChart) -> Result<(), String> {
         .draw()
         .map_err(e2s)?;
 
+    let frame = Frame::new(&xr, &yr, chart.plotting_area().dim_in_pixel());
     for &(y, col) in &c.hlines {
+        let dashes = frame.dashes(&[(xr.start, y), (xr.end, y)], 10.0, 6.0);
         chart
-            .draw_series(DashedLineSeries::new(
-                vec![(xr.start, y), (xr.end, y)],
-                10,
-                6,
-                col.stroke_width(2),
-            ))
+            .draw_series(
+                dashes
+                    .into_iter()
+                    .map(|d| PathElement::new(d.to_vec(), col.stroke_width(2))),
+            )
             .map_err(e2s)?;
     }
     for &(x, col) in &c.vlines {
+        let dashes = frame.dashes(&[(x, yr.start), (x, yr.end)], 8.0, 6.0);
         chart
-            .draw_series(DashedLineSeries::new(
-                vec![(x, yr.start), (x, yr.end)],
-                8,
-                6,
-                col.mix(0.8).stroke_width(1),
-            ))
+            .draw_series(
+                dashes
+                    .into_iter()
+                    .map(|d| PathElement::new(d.to_vec(), col.mix(0.8).stroke_width(1))),
+            )
             .map_err(e2s)?;
     }
     for k in &c.curves {
@@ -461,7 +524,12 @@ fn draw_line_chart(root: &Area<'_>, c: &LineChart) -> Result<(), String> {
             let style = k.color.stroke_width(2);
             let anno = if k.dashed {
                 chart
-                    .draw_series(DashedLineSeries::new(pts, 10, 6, style))
+                    .draw_series(
+                        frame
+                            .dashes(&pts, 10.0, 6.0)
+                            .into_iter()
+                            .map(|d| PathElement::new(d.to_vec(), style)),
+                    )
                     .map_err(e2s)?
             } else {
                 chart
@@ -528,31 +596,6 @@ fn xy(s: &Series, x: &str, y: &str, xs: f64, ys: f64) -> Option<Vec<(f64, f64)>>
     Some(cx.iter().zip(cy).map(|(&a, &b)| (a * xs, b * ys)).collect())
 }
 
-/// Linear interpolation of column `y` at time `t` (NaN outside the series).
-fn value_at(s: &Series, y: &str, t: f64) -> f64 {
-    let (Some(ts), Some(ys)) = (s.column("time_s"), s.column(y)) else {
-        return f64::NAN;
-    };
-    let n = ts.len().min(ys.len());
-    if n == 0 || !t.is_finite() {
-        return f64::NAN;
-    }
-    let i = ts[..n].partition_point(|&x| x < t);
-    if i == 0 {
-        return if (ts[0] - t).abs() <= f64::EPSILON * t.abs().max(1.0) {
-            ys[0]
-        } else {
-            f64::NAN
-        };
-    }
-    if i >= n {
-        return f64::NAN;
-    }
-    let (t0, t1) = (ts[i - 1], ts[i]);
-    let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 1.0 };
-    ys[i - 1] + w * (ys[i] - ys[i - 1])
-}
-
 fn title_with(ctx: &ExportContext, what: &str) -> String {
     if ctx.report.scenario.is_empty() {
         what.to_string()
@@ -570,6 +613,12 @@ fn popov_ok<'a>(ctx: &ExportContext<'a>) -> Option<&'a super::types::PopovReport
 
 // ---------------------------------------------------------------------------
 // Line figures
+
+/// Spalls marked in the figures: those during a run, not the facets a stage removes before
+/// it starts (the M2-only stage's M1 set at t = 0).
+fn shown_spall(time_s: f64) -> bool {
+    time_s.is_finite() && time_s > 0.0
+}
 
 fn plot_force_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportError> {
     let mut c = LineChart {
@@ -595,7 +644,7 @@ fn plot_force_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportError> 
                 .spalls
                 .iter()
                 .map(|sp| sp.time_s)
-                .filter(|t| t.is_finite())
+                .filter(|&t| shown_spall(t))
                 .collect();
             if !times.is_empty() {
                 c.vlines.extend(times.iter().map(|&t| (t, color)));
@@ -636,6 +685,7 @@ fn plot_penetration_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportE
             c.markers.extend(
                 st.spalls
                     .iter()
+                    .filter(|sp| shown_spall(sp.time_s))
                     .map(|sp| (sp.time_s, sp.penetration_m, color)),
             );
             if c.markers.len() > before {
@@ -673,13 +723,12 @@ fn plot_force_penetration(ctx: &ExportContext, path: &Path) -> Result<(), Report
         }
         if let Some(st) = ctx.report.stage(name) {
             let before = c.markers.len();
-            c.markers.extend(st.spalls.iter().map(|sp| {
-                (
-                    sp.penetration_m,
-                    value_at(s, "force_n", sp.time_s) * 1e-6,
-                    color,
-                )
-            }));
+            c.markers.extend(
+                st.spalls
+                    .iter()
+                    .filter(|sp| shown_spall(sp.time_s))
+                    .map(|sp| (sp.penetration_m, sp.force_before_n * 1e-6, color)),
+            );
             if c.markers.len() > before {
                 c.legend_extra
                     .push((format!("{name} spalls"), color, Glyph::Dot));
@@ -1066,6 +1115,35 @@ fn plot_map_panel(ctx: &ExportContext, stage: &str, path: &Path) -> Result<(), R
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dashes_stay_on_the_line_and_inside_the_ranges() {
+        // A vertical line over the whole y range: 100 px tall, 8 px on, 6 px off.
+        let f = Frame::new(&(0.0..1.0), &(0.0..12.5), (500, 100));
+        let d = f.dashes(&[(0.95, 0.0), (0.95, 12.5)], 8.0, 6.0);
+        assert_eq!(d.len(), 8, "dashes of a 100 px line at a 14 px period");
+        let on_px: f64 = d.iter().map(|s| (s[1].1 - s[0].1) * 8.0).sum();
+        assert!(
+            (on_px - 58.0).abs() < 1e-9,
+            "drawn {on_px} px, expected 7 x 8 + 2"
+        );
+        for s in &d {
+            for p in s {
+                assert_eq!(p.0, 0.95, "a dash left the vertical line: {s:?}");
+                assert!(
+                    (0.0..=12.5).contains(&p.1),
+                    "a dash left the y range: {s:?}"
+                );
+            }
+        }
+        // The pattern carries on across the corners of a polyline.
+        let d = f.dashes(&[(0.0, 0.0), (0.01, 0.0), (0.02, 0.0)], 4.0, 4.0);
+        let on: f64 = d.iter().map(|s| (s[1].0 - s[0].0) * 500.0).sum();
+        assert!(
+            (on - 6.0).abs() < 1e-9,
+            "drawn {on} px of a 10 px line at 4 on / 4 off"
+        );
+    }
 
     #[test]
     fn decimation_keeps_extremes_and_bounds_size() {

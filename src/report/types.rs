@@ -119,6 +119,9 @@ pub struct SpallRecord {
     /// Penetration at that time, m.
     #[serde(deserialize_with = "f64_or_nan")]
     pub penetration_m: f64,
+    /// Contact force just before the facets died, N.
+    #[serde(deserialize_with = "f64_or_nan")]
+    pub force_before_n: f64,
     /// The facets that died, e.g. `"M1 L1 Q0"` (set, layer from 1 at the top, quadrant 0..3).
     pub facets: Vec<String>,
     /// The penetration the schedule asked for, m (depth-triggered events).

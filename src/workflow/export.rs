@@ -105,6 +105,7 @@ pub fn stage_report(
             .map(|s| ReportSpall {
                 time_s: s.time_s,
                 penetration_m: s.penetration_m,
+                force_before_n: s.force_before_n,
                 facets: s.facets.iter().map(|f| f.to_string()).collect(),
                 scheduled_depth_m: match s.trigger {
                     SpallTrigger::Depth(d) => Some(d),
