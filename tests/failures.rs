@@ -1,41 +1,34 @@
 //! Runtime failures keep what was computed: a run made to blow up leaves a readable report
 //! marked incomplete, with the reason, and the CLI exits non-zero with one `error:` line.
 
+mod common;
+
+use std::path::PathBuf;
 use std::process::Command;
 
-#[test]
-fn blown_up_run_leaves_a_readable_incomplete_report() {
-    let dir = std::env::temp_dir().join(format!("icecrush-blowup-{}", std::process::id()));
+use common::Pyramid;
+
+/// `icecrush-impact run` of a small pyramid (1 m base, two 0.04 m layers, 0.25 m elements)
+/// followed by `tail` (plate, run, options), in a fresh temporary folder. Returns the
+/// folder, the report folder and the process output.
+fn run_small(
+    tag: &str,
+    elements_per_layer: usize,
+    tail: &str,
+) -> (PathBuf, PathBuf, std::process::Output) {
+    let dir = std::env::temp_dir().join(format!("icecrush-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    // The stable step of 0.02 m thick foam elements is about 5.7 us: force 20 us.
-    let scenario = r#"
-name = "blow-up"
-[process_surface]
-shape = "pyramid"
-base = 1.0
-slope_deg = 8.0
-layers = 2
-layer_thickness = 0.04
-facet = "flat"
-element_size = 0.25
-elements_per_layer = 2
-[ice_material]
-density = 900.0
-youngs_modulus = 9.0e9
-damping = 0.1
-m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
-m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
-[plate]
-kind = "rigid"
-[indentation]
-rate = 0.1
-duration = 0.05
-[solver]
-time_step = 2.0e-5
-"#;
-    let file = dir.join("blowup.toml");
-    std::fs::write(&file, scenario).unwrap();
+    let pyramid = Pyramid {
+        base_m: 1.0,
+        slope_deg: 8.0,
+        layers: 2,
+        layer_m: 0.04,
+        element_m: 0.25,
+        elements_per_layer,
+    };
+    let file = dir.join(format!("{tag}.toml"));
+    std::fs::write(&file, pyramid.text(tag) + tail).unwrap();
     let out = dir.join("out");
     let res = Command::new(env!("CARGO_BIN_EXE_icecrush-impact"))
         .args([
@@ -46,6 +39,25 @@ time_step = 2.0e-5
         ])
         .output()
         .unwrap();
+    (dir, out, res)
+}
+
+#[test]
+fn blown_up_run_leaves_a_readable_incomplete_report() {
+    // The stable step of 0.02 m thick foam elements is about 5.7 us: force 20 us.
+    let (dir, out, res) = run_small(
+        "blowup",
+        2,
+        r#"
+[plate]
+kind = "rigid"
+[indentation]
+rate = 0.1
+duration = 0.05
+[solver]
+time_step = 2.0e-5
+"#,
+    );
     let stderr = String::from_utf8_lossy(&res.stderr);
     assert_eq!(
         res.status.code(),
@@ -95,26 +107,10 @@ time_step = 2.0e-5
 /// of that size: nothing a user asks for is dropped.
 #[test]
 fn plots_off_and_thread_count_are_honoured() {
-    let dir = std::env::temp_dir().join(format!("icecrush-noplots-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let scenario = r#"
-name = "no plots"
-[process_surface]
-shape = "pyramid"
-base = 1.0
-slope_deg = 8.0
-layers = 2
-layer_thickness = 0.04
-facet = "flat"
-element_size = 0.25
-elements_per_layer = 1
-[ice_material]
-density = 900.0
-youngs_modulus = 9.0e9
-damping = 0.1
-m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
-m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
+    let (dir, out, res) = run_small(
+        "noplots",
+        1,
+        r#"
 [plate]
 kind = "rigid"
 [indentation]
@@ -124,19 +120,8 @@ duration = 0.02
 threads = 1
 [output]
 plots = false
-"#;
-    let file = dir.join("noplots.toml");
-    std::fs::write(&file, scenario).unwrap();
-    let out = dir.join("out");
-    let res = Command::new(env!("CARGO_BIN_EXE_icecrush-impact"))
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+"#,
+    );
     assert!(
         res.status.success(),
         "run failed: {}",

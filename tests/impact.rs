@@ -2,7 +2,11 @@
 //! the prescribed-motion patch, momentum and energy conservation, a one-degree-of-freedom
 //! model and the rigid-body effective mass of an eccentric impact.
 
+mod common;
+
 use std::sync::atomic::AtomicBool;
+
+use common::Pyramid;
 
 use icecrush::coupling::{effective_mass, PlateDriver, PrescribedMotion, RigidBodyDriver};
 use icecrush::scenario::{parse, RunKind, Scenario};
@@ -15,24 +19,17 @@ fn scenario(ship_mass: f64, speed: f64, ice_mass: f64, site: Option<[f64; 3]>) -
     let site = site.map_or(String::new(), |s| {
         format!("site = [{}, {}, {}]", s[0], s[1], s[2])
     });
-    let text = format!(
-        r#"
-name = "impact test"
-[process_surface]
-shape = "pyramid"
-base = 1.0
-slope_deg = 20.0
-layers = 6
-layer_thickness = 0.05
-facet = "flat"
-element_size = 0.125
-elements_per_layer = 1
-[ice_material]
-density = 900.0
-youngs_modulus = 9.0e9
-damping = 0.1
-m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
-m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
+    let pyramid = Pyramid {
+        base_m: 1.0,
+        slope_deg: 20.0,
+        layers: 6,
+        layer_m: 0.05,
+        element_m: 0.125,
+        elements_per_layer: 1,
+    };
+    let text = pyramid.text("impact test")
+        + &format!(
+            r#"
 [plate]
 kind = "rigid"
 [ship]
@@ -51,7 +48,7 @@ max_duration = 0.5
 [solver]
 sample_interval = 0.0005
 "#
-    );
+        );
     parse(&text, "impact-test.toml").unwrap_or_else(|e| panic!("test scenario invalid: {e}"))
 }
 

@@ -17,6 +17,8 @@
 //! - `bundled_*`: the curved and 1/12-scale scenario files are the flat one, changed only
 //!   where they should be.
 
+mod common;
+
 use std::sync::atomic::AtomicBool;
 use std::sync::OnceLock;
 
@@ -42,16 +44,7 @@ const LAYER_M: f64 = 0.04;
 /// Valley depth of the curved facets, m: the value of scenarios/pyramid_indentation_curved.toml.
 const CURVATURE_M: f64 = 0.037;
 
-const MATERIAL: &str = r#"
-[ice_material]
-density = 900.0
-youngs_modulus = 9.0e9
-damping = 0.1
-m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
-m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
-tension_cutoff = 0.0
-mass = "full"
-"#;
+const MATERIAL: &str = common::PAPER_ICE;
 
 /// Rate of the quasi-static (rigid plate, no spall) runs, m/s. Five times the paper's rate to
 /// keep the run short; still quasi-static: the strain rate of the 0.24 m column is 2 /s, the
@@ -1080,4 +1073,80 @@ fn pressure_maps_keep_the_symmetry_of_the_flat_pyramid() {
             }
         }
     }
+}
+
+/// No-contact cells of a map that the contact zone encloses (not connected to the map's
+/// border through no-contact cells), as (column, row).
+fn enclosed_no_contact_cells(m: &PressureMap) -> Vec<(usize, usize)> {
+    let (nx, ny) = (m.nx, m.ny);
+    let open = |c: usize| m.pressure_pa[c].is_nan();
+    let mut reached = vec![false; nx * ny];
+    let mut stack: Vec<usize> = (0..nx * ny)
+        .filter(|&c| {
+            let (i, j) = (c % nx, c / nx);
+            (i == 0 || j == 0 || i == nx - 1 || j == ny - 1) && open(c)
+        })
+        .collect();
+    for &c in &stack {
+        reached[c] = true;
+    }
+    while let Some(c) = stack.pop() {
+        let (i, j) = (c % nx, c / nx);
+        let neighbours = [
+            (i > 0).then(|| c - 1),
+            (i + 1 < nx).then(|| c + 1),
+            (j > 0).then(|| c - nx),
+            (j + 1 < ny).then(|| c + nx),
+        ];
+        for k in neighbours.into_iter().flatten() {
+            if open(k) && !reached[k] {
+                reached[k] = true;
+                stack.push(k);
+            }
+        }
+    }
+    (0..nx * ny)
+        .filter(|&c| open(c) && !reached[c])
+        .map(|c| (c % nx, c / nx))
+        .collect()
+}
+
+/// A contact zone in a pressure map has no holes, even on a raster finer than the skewed
+/// facet mesh (cells that hold no node take the nearest nodes instead of showing "no
+/// contact" inside the zone): before any spall the zone around the apex is one patch, so
+/// every no-contact cell connects to the map's border, and a three times finer raster
+/// covers the same contact area. The coarse model crushed 30 mm.
+#[test]
+fn pressure_maps_have_no_holes_in_the_contact_zone() {
+    let text = quasi_static_text(false, "", QS_DURATION);
+    let s = parse(&text, "holes").unwrap();
+    let spec = stage_spec(&s, "run", s.spalls.clone()).unwrap();
+    let mut patch = build_patch(&spec).unwrap();
+    patch.start_plate(-QS_RATE).unwrap();
+    while patch.time_s() < 0.03 / QS_RATE {
+        patch.step(-QS_RATE).unwrap();
+    }
+    let mut areas = Vec::new();
+    for cells in [spec.map_cells, 3 * spec.map_cells] {
+        let m = patch.pressure_map("holes", cells);
+        let holes = enclosed_no_contact_cells(&m);
+        let contact = m.pressure_pa.iter().filter(|p| !p.is_nan()).count();
+        assert!(
+            holes.is_empty(),
+            "{cells} x {cells} map: {} no-contact cells enclosed by the contact zone of {contact} cells, e.g. {:?}",
+            holes.len(),
+            &holes[..holes.len().min(5)]
+        );
+        areas.push((cells, contact as f64 * m.dx_m * m.dy_m));
+    }
+    eprintln!("contact areas (cells, m2): {areas:?}");
+    let (coarse, fine) = (areas[0], areas[1]);
+    assert!(
+        coarse.1 > 0.0 && (fine.1 / coarse.1 - 1.0).abs() < 0.25,
+        "contact area of the {}-cell map {:.4} m2 vs the {}-cell map {:.4} m2 (within 25 %)",
+        fine.0,
+        fine.1,
+        coarse.0,
+        coarse.1
+    );
 }

@@ -14,7 +14,7 @@
 //! the element, not here.
 
 use super::eigen3::{rebuild, sym_eigen3};
-use super::error::check;
+use super::error::{check, check_density_and_modulus};
 use super::{MaterialError, SolidMaterial, YieldCurve};
 
 /// MAT_063 crushable foam. Compression negative; yield stresses are magnitudes.
@@ -87,20 +87,7 @@ impl CrushableFoam {
             self.tension_cutoff_pa,
             self.damping_ratio,
         );
-        check(
-            M,
-            "density_kg_m3",
-            rho,
-            "a finite number > 0 (kg/m^3)",
-            rho.is_finite() && rho > 0.0,
-        )?;
-        check(
-            M,
-            "youngs_modulus_pa",
-            e,
-            "a finite number > 0 (Pa)",
-            e.is_finite() && e > 0.0,
-        )?;
+        check_density_and_modulus(M, rho, e)?;
         check(
             M,
             "tension_cutoff_pa",

@@ -1,6 +1,6 @@
 //! Linear hypoelastic solid (Hooke's law in rate form).
 
-use super::error::check;
+use super::error::{check, check_density_and_modulus};
 use super::{MaterialError, SolidMaterial};
 
 /// Isotropic linear elastic material, integrated in rate form:
@@ -46,20 +46,7 @@ impl LinearElastic {
             self.youngs_modulus_pa,
             self.poisson_ratio,
         );
-        check(
-            M,
-            "density_kg_m3",
-            rho,
-            "a finite number > 0 (kg/m^3)",
-            rho.is_finite() && rho > 0.0,
-        )?;
-        check(
-            M,
-            "youngs_modulus_pa",
-            e,
-            "a finite number > 0 (Pa)",
-            e.is_finite() && e > 0.0,
-        )?;
+        check_density_and_modulus(M, rho, e)?;
         check(
             M,
             "poisson_ratio",

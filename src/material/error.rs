@@ -73,3 +73,27 @@ pub(crate) fn check(
         })
     }
 }
+
+/// Checks the density (kg/m^3) and Young's modulus (Pa) every solid material has: finite
+/// and > 0.
+pub(crate) fn check_density_and_modulus(
+    material: &'static str,
+    density_kg_m3: f64,
+    youngs_modulus_pa: f64,
+) -> Result<(), MaterialError> {
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    check(
+        material,
+        "density_kg_m3",
+        density_kg_m3,
+        "a finite number > 0 (kg/m^3)",
+        positive(density_kg_m3),
+    )?;
+    check(
+        material,
+        "youngs_modulus_pa",
+        youngs_modulus_pa,
+        "a finite number > 0 (Pa)",
+        positive(youngs_modulus_pa),
+    )
+}

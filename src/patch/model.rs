@@ -640,6 +640,32 @@ impl Patch {
                 }
             }
         }
+        // Cells that hold no plan position (where the skewed facet mesh is coarser than the
+        // raster, near the apex and along the diagonals) take the nearest positions (ties
+        // shared, so the map keeps the mesh's symmetry): a contact zone has no holes, and
+        // cells whose positions carry no force stay "no contact".
+        for j in 0..cells {
+            for i in 0..cells {
+                let c = j * cells + i;
+                if area[c] > 0.0 {
+                    continue;
+                }
+                let (cx, cy) = (-half + (i as f64 + 0.5) * d, -half + (j as f64 + 0.5) * d);
+                let dist2 = |p: usize| {
+                    let [x, y] = self.plan_xy[p];
+                    (x - cx) * (x - cx) + (y - cy) * (y - cy)
+                };
+                let nearest = (0..self.plan_xy.len())
+                    .map(dist2)
+                    .fold(f64::INFINITY, f64::min);
+                let tied = nearest * (1.0 + 1e-9);
+                for p in (0..self.plan_xy.len()).filter(|&p| dist2(p) <= tied) {
+                    area[c] += self.plan_area[p];
+                    force[c] += self.plan_force[p];
+                    hard[c] |= self.plan_flag[p] & 1 != 0;
+                }
+            }
+        }
         let pressure_pa = force
             .iter()
             .zip(&area)

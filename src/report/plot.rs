@@ -532,8 +532,15 @@ fn draw_line_chart(root: &Area<'_>, c: &LineChart) -> Result<(), String> {
                     )
                     .map_err(e2s)?
             } else {
+                // Segment by segment: plotters joins the segments of a wide polyline with
+                // mitres computed in whole pixels, and where a steep rise turns into the
+                // drop of a spall (one pixel up, then straight down) the mitre of the
+                // reversal shoots far past both points.
                 chart
-                    .draw_series(LineSeries::new(pts, style))
+                    .draw_series(
+                        pts.windows(2)
+                            .map(|w| PathElement::new(vec![w[0], w[1]], style)),
+                    )
                     .map_err(e2s)?
             };
             if let (false, Some(label)) = (labelled, &k.label) {
@@ -620,18 +627,41 @@ fn shown_spall(time_s: f64) -> bool {
     time_s.is_finite() && time_s > 0.0
 }
 
-fn plot_force_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportError> {
+/// A column of the stage series and the factor to its plotted unit.
+type Column = (&'static str, f64);
+
+const TIME: Column = ("time_s", 1.0);
+const FORCE_MN: Column = ("force_n", 1e-6);
+const PENETRATION: Column = ("penetration_m", 1.0);
+
+/// How a figure marks the spalls of a stage.
+enum SpallMarks {
+    /// Dashed vertical lines at the spall times.
+    TimeLines,
+    /// Dots at the point of the spall.
+    Dots(fn(&super::types::SpallRecord) -> (f64, f64)),
+}
+
+/// A line chart with one curve per stage (`y` against `x`), its spalls marked.
+fn stage_chart(
+    ctx: &ExportContext,
+    what: &str,
+    (x_desc, y_desc): (&str, &str),
+    x: Column,
+    y: Column,
+    marks: SpallMarks,
+) -> LineChart {
     let mut c = LineChart {
-        title: title_with(ctx, "Contact force vs time"),
-        x_desc: "Time (s)".into(),
-        y_desc: "Force (MN)".into(),
+        title: title_with(ctx, what),
+        x_desc: x_desc.into(),
+        y_desc: y_desc.into(),
         x_zero: true,
         y_zero: true,
         ..Default::default()
     };
     for (i, (name, s)) in ctx.series.iter().enumerate() {
         let color = stage_color(name, i);
-        if let Some(points) = xy(s, "time_s", "force_n", 1.0, 1e-6) {
+        if let Some(points) = xy(s, x.0, y.0, x.1, y.1) {
             c.curves.push(Curve {
                 label: Some(name.clone()),
                 color,
@@ -639,20 +669,42 @@ fn plot_force_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportError> 
                 points,
             });
         }
-        if let Some(st) = ctx.report.stage(name) {
-            let times: Vec<f64> = st
-                .spalls
-                .iter()
-                .map(|sp| sp.time_s)
-                .filter(|&t| shown_spall(t))
-                .collect();
-            if !times.is_empty() {
-                c.vlines.extend(times.iter().map(|&t| (t, color)));
-                c.legend_extra
-                    .push((format!("{name} spalls"), color, Glyph::Dashed));
+        let Some(st) = ctx.report.stage(name) else {
+            continue;
+        };
+        let shown = st.spalls.iter().filter(|sp| shown_spall(sp.time_s));
+        let (count, glyph) = match marks {
+            SpallMarks::TimeLines => {
+                let before = c.vlines.len();
+                c.vlines.extend(shown.map(|sp| (sp.time_s, color)));
+                (c.vlines.len() - before, Glyph::Dashed)
             }
+            SpallMarks::Dots(at) => {
+                let before = c.markers.len();
+                c.markers.extend(shown.map(|sp| {
+                    let (px, py) = at(sp);
+                    (px, py, color)
+                }));
+                (c.markers.len() - before, Glyph::Dot)
+            }
+        };
+        if count > 0 {
+            c.legend_extra
+                .push((format!("{name} spalls"), color, glyph));
         }
     }
+    c
+}
+
+fn plot_force_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportError> {
+    let mut c = stage_chart(
+        ctx,
+        "Contact force vs time",
+        ("Time (s)", "Force (MN)"),
+        TIME,
+        FORCE_MN,
+        SpallMarks::TimeLines,
+    );
     if let Some(p) = popov_ok(ctx) {
         c.hlines.push((p.peak_force_n * 1e-6, POPOV_COLOR));
         c.legend_extra
@@ -662,38 +714,14 @@ fn plot_force_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportError> 
 }
 
 fn plot_penetration_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportError> {
-    let mut c = LineChart {
-        title: title_with(ctx, "Penetration vs time"),
-        x_desc: "Time (s)".into(),
-        y_desc: "Penetration (m)".into(),
-        x_zero: true,
-        y_zero: true,
-        ..Default::default()
-    };
-    for (i, (name, s)) in ctx.series.iter().enumerate() {
-        let color = stage_color(name, i);
-        if let Some(points) = xy(s, "time_s", "penetration_m", 1.0, 1.0) {
-            c.curves.push(Curve {
-                label: Some(name.clone()),
-                color,
-                dashed: false,
-                points,
-            });
-        }
-        if let Some(st) = ctx.report.stage(name) {
-            let before = c.markers.len();
-            c.markers.extend(
-                st.spalls
-                    .iter()
-                    .filter(|sp| shown_spall(sp.time_s))
-                    .map(|sp| (sp.time_s, sp.penetration_m, color)),
-            );
-            if c.markers.len() > before {
-                c.legend_extra
-                    .push((format!("{name} spalls"), color, Glyph::Dot));
-            }
-        }
-    }
+    let mut c = stage_chart(
+        ctx,
+        "Penetration vs time",
+        ("Time (s)", "Penetration (m)"),
+        TIME,
+        PENETRATION,
+        SpallMarks::Dots(|sp| (sp.time_s, sp.penetration_m)),
+    );
     if let Some(p) = popov_ok(ctx) {
         c.hlines.push((p.max_penetration_m, POPOV_COLOR));
         c.legend_extra
@@ -703,38 +731,14 @@ fn plot_penetration_time(ctx: &ExportContext, path: &Path) -> Result<(), ReportE
 }
 
 fn plot_force_penetration(ctx: &ExportContext, path: &Path) -> Result<(), ReportError> {
-    let mut c = LineChart {
-        title: title_with(ctx, "Contact force vs penetration"),
-        x_desc: "Penetration (m)".into(),
-        y_desc: "Force (MN)".into(),
-        x_zero: true,
-        y_zero: true,
-        ..Default::default()
-    };
-    for (i, (name, s)) in ctx.series.iter().enumerate() {
-        let color = stage_color(name, i);
-        if let Some(points) = xy(s, "penetration_m", "force_n", 1.0, 1e-6) {
-            c.curves.push(Curve {
-                label: Some(name.clone()),
-                color,
-                dashed: false,
-                points,
-            });
-        }
-        if let Some(st) = ctx.report.stage(name) {
-            let before = c.markers.len();
-            c.markers.extend(
-                st.spalls
-                    .iter()
-                    .filter(|sp| shown_spall(sp.time_s))
-                    .map(|sp| (sp.penetration_m, sp.force_before_n * 1e-6, color)),
-            );
-            if c.markers.len() > before {
-                c.legend_extra
-                    .push((format!("{name} spalls"), color, Glyph::Dot));
-            }
-        }
-    }
+    let mut c = stage_chart(
+        ctx,
+        "Contact force vs penetration",
+        ("Penetration (m)", "Force (MN)"),
+        PENETRATION,
+        FORCE_MN,
+        SpallMarks::Dots(|sp| (sp.penetration_m, sp.force_before_n * 1e-6)),
+    );
     if let Some(p) = popov_ok(ctx) {
         // F(d) = p0 k^(1+ex) d^(2+2ex) up to d_max.
         let cst = p.p0_pa * p.k_area.powf(1.0 + p.ex);
@@ -770,21 +774,18 @@ fn plot_contact_area(ctx: &ExportContext, path: &Path) -> Result<(), ReportError
     };
     for (i, (name, s)) in ctx.series.iter().enumerate() {
         let color = stage_color(name, i);
-        if let Some(points) = xy(s, "time_s", "hard_area_m2", 1.0, 1.0) {
-            c.curves.push(Curve {
-                label: Some(format!("{name} hard (M1)")),
-                color,
-                dashed: false,
-                points,
-            });
-        }
-        if let Some(points) = xy(s, "time_s", "soft_area_m2", 1.0, 1.0) {
-            c.curves.push(Curve {
-                label: Some(format!("{name} soft (M2)")),
-                color,
-                dashed: true,
-                points,
-            });
+        for (column, set, dashed) in [
+            ("hard_area_m2", "hard (M1)", false),
+            ("soft_area_m2", "soft (M2)", true),
+        ] {
+            if let Some(points) = xy(s, "time_s", column, 1.0, 1.0) {
+                c.curves.push(Curve {
+                    label: Some(format!("{name} {set}")),
+                    color,
+                    dashed,
+                    points,
+                });
+            }
         }
     }
     render_png(path, FIGURE_SIZE, |root| draw_line_chart(root, &c))

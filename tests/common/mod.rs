@@ -1,0 +1,55 @@
+//! Scenario texts shared by the integration tests: the paper's ice and small pyramids.
+#![allow(dead_code)]
+
+/// `[ice_material]` of the paper (Gagnon 2011): crushable foam, E 9 GPa, Poisson 0, the M1
+/// (hard) and M2 (crushed) yield curves, zero tension cutoff, full density in each set.
+pub const PAPER_ICE: &str = r#"
+[ice_material]
+density = 900.0
+youngs_modulus = 9.0e9
+damping = 0.1
+m1_curve = [[0.0, 0.0], [0.015, 25.0e6], [0.5, 50.0e6], [1.0, 50.0e6]]
+m2_curve = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0e6]]
+tension_cutoff = 0.0
+mass = "full"
+"#;
+
+/// A small flat-faceted pyramid of the paper's ice.
+#[derive(Debug, Clone, Copy)]
+pub struct Pyramid {
+    /// Side of the square base, m.
+    pub base_m: f64,
+    pub slope_deg: f64,
+    pub layers: usize,
+    /// Vertical thickness of a layer, m.
+    pub layer_m: f64,
+    /// In-plane element size, m.
+    pub element_m: f64,
+    pub elements_per_layer: usize,
+}
+
+impl Pyramid {
+    /// The scenario's `name`, `[process_surface]` and `[ice_material]` sections; the caller
+    /// appends the plate and the run (`[indentation]` or the bodies).
+    pub fn text(&self, name: &str) -> String {
+        format!(
+            r#"name = "{name}"
+[process_surface]
+shape = "pyramid"
+base = {}
+slope_deg = {}
+layers = {}
+layer_thickness = {}
+facet = "flat"
+element_size = {}
+elements_per_layer = {}
+{PAPER_ICE}"#,
+            self.base_m,
+            self.slope_deg,
+            self.layers,
+            self.layer_m,
+            self.element_m,
+            self.elements_per_layer
+        )
+    }
+}
