@@ -271,7 +271,9 @@ fn plan_in_pool(
     let scheduled = schedule.len();
     if fired < scheduled {
         notes.push(format!(
-            "Stage 3 reached {:.4} m: {fired} of the {scheduled} scheduled spall events happened              (set spalls.iterate to re-spread the schedule over the penetration reached).",
+            "Stage 3 reached {:.4} m: {fired} of the {scheduled} scheduled spall events \
+             happened (set spalls.iterate to re-spread the schedule over the penetration \
+             reached).",
             third.max_penetration_m
         ));
     }
