@@ -79,6 +79,22 @@ fn bundled_ship_plan_orders_the_stages_and_writes_the_report() {
         r.stages[1].duration_s
     );
     assert!(r.complete);
+    // Re-spread over the depth stage 3 reaches, every scheduled event fires, where planned.
+    let sched = &r.stages[2];
+    assert_eq!(
+        sched.spalls.len(),
+        6,
+        "stage 3 fired {} of 6 events",
+        sched.spalls.len()
+    );
+    for sp in &sched.spalls {
+        let planned = sp.scheduled_depth_m.expect("depth-triggered events");
+        assert!(
+            (sp.penetration_m - planned).abs() <= 0.1 * 0.06,
+            "spall at {:.4} m, scheduled at {planned:.4} m (within 0.1 layer)",
+            sp.penetration_m
+        );
+    }
     let popov = r
         .popov
         .as_ref()
@@ -164,11 +180,15 @@ fn faster_ship_penetrates_deeper_in_every_stage() {
 fn iterated_time_schedule_converges_to_the_scheduled_depths() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(root.join("scenarios/ship.toml")).unwrap();
+    assert!(
+        text.contains("\niterate = 2"),
+        "ship.toml iterate line changed: update this test"
+    );
     let coarse = text
         .replace("element_size = 0.125", "element_size = 0.25")
         .replace(
-            "target_fraction = 0.5",
-            "target_fraction = 0.5\ntrigger = \"time\"\niterate = 3\ntolerance = 0.002",
+            "\niterate = 2",
+            "\ntrigger = \"time\"\niterate = 3\ntolerance = 0.002",
         );
     let s = parse(&coarse, "ship-time.toml").unwrap();
     let r = run_plan(&s, &out_dir("time"));

@@ -181,6 +181,7 @@ fn report(series: &[(String, Series)], maps: &[PressureMap], complete: bool) -> 
                         crushing_j: 0.9e6,
                         damping_j: 0.05e6,
                         rebound_j: 0.046e6,
+                        spalled_j: 0.0,
                         external_work_j: 0.0,
                         balance_error: 0.004,
                     },

@@ -97,6 +97,20 @@ impl PlateFacetContact {
         self.force[i]
     }
 
+    /// Elastic energy in the penalty springs at the current positions, J (what
+    /// [`PlateFacetContact::apply`] would report, without applying anything).
+    pub fn energy<P: CrushingPlate>(&self, nodes: &NodeSet, plate: &P) -> f64 {
+        let mut e = 0.0;
+        for i in 0..self.node.len() {
+            let depth = self.penetration(i, nodes, plate);
+            let d = depth - self.offset[i].min(depth.max(0.0));
+            if d > 0.0 {
+                e += 0.5 * self.stiffness[i] * d * d;
+            }
+        }
+        e
+    }
+
     /// Adds the penalty forces to the nodes and the plate.
     pub fn apply<P: CrushingPlate>(&mut self, nodes: &mut NodeSet, plate: &mut P) -> ContactStep {
         let mut out = ContactStep::default();

@@ -378,9 +378,11 @@ impl Patch {
 impl Patch {
     /// Recomputes what depends on which elements are alive: lumped masses, the exposed top
     /// nodes that can touch the plate and their penalty stiffness. Kinetic energy lost by
-    /// nodes that lose mass (spalled material) is booked as `removed_j`.
+    /// nodes that lose mass (spalled material) and the energy of the penalty springs that
+    /// die with the spalled facets are booked as `removed_j`.
     fn rebuild(&mut self) {
         let ke_before = self.nodes.kinetic_energy();
+        let contact_before = self.contact.energy(&self.nodes, &self.plate);
         self.nodes.mass.fill(0.0);
         for b in &self.blocks {
             b.add_lumped_mass(&mut self.nodes.mass);
@@ -449,6 +451,7 @@ impl Patch {
             };
             contact.set_offset(i, off);
         }
+        self.energy.removed_j += contact_before - contact.energy(&self.nodes, &self.plate);
         self.contact = contact;
         self.contact_dt_s = self.contact_dt();
     }
@@ -801,6 +804,47 @@ mod tests {
             .build()
             .expect("a thread pool")
             .install(f)
+    }
+
+    /// A spall books what leaves with the facet (the kinetic energy of its nodes and the
+    /// elastic energy of its dead penalty contacts) as `removed_j`, so the energy account
+    /// does not jump at the spall.
+    #[test]
+    fn a_spall_books_the_energy_it_removes() {
+        let mut patch = Patch::new(&config()).unwrap();
+        patch.start_plate(-3.0).unwrap();
+        let mut before = None;
+        for _ in 0..2000 {
+            patch.step(-3.0).unwrap();
+            let (contact, ke) = (
+                patch.contact.energy(&patch.nodes, &patch.plate),
+                patch.nodes.kinetic_energy(),
+            );
+            let removed = patch.energy.removed_j;
+            if patch.apply_due_spalls(0.0).unwrap() > 0 {
+                before = Some((contact, ke, removed));
+                break;
+            }
+        }
+        let (contact, ke, removed) = before.expect("the spall fired");
+        let after = patch.contact.energy(&patch.nodes, &patch.plate);
+        let expected = (contact - after) + (ke - patch.nodes.kinetic_energy());
+        let booked = patch.energy.removed_j - removed;
+        assert!(
+            contact - after > 0.0 && (booked - expected).abs() <= 1e-12 * contact,
+            "booked {booked:.6e} J, expected {expected:.6e} J (dead springs {:.6e} J)",
+            contact - after
+        );
+        // The balance right after the spall is that of the step before, within 0.1 %.
+        let b0 = patch.energy.balance_error();
+        patch.step(-3.0).unwrap();
+        let b1 = patch.energy.balance_error();
+        assert!(
+            (b1 - b0).abs() < 1e-3,
+            "balance {:.4} % before, {:.4} % after the spall",
+            100.0 * b0,
+            100.0 * b1
+        );
     }
 
     #[test]

@@ -101,6 +101,10 @@ pub struct EnergyReport {
     /// Kinetic energy of the relative motion returned at separation, J.
     #[serde(deserialize_with = "f64_or_nan")]
     pub rebound_j: f64,
+    /// Energy carried away by spalled material: the kinetic energy of its nodes and the
+    /// elastic energy of the contacts that died with it, J.
+    #[serde(deserialize_with = "f64_or_nan")]
+    pub spalled_j: f64,
     /// Work of prescribed motion or external forces, J.
     #[serde(deserialize_with = "f64_or_nan")]
     pub external_work_j: f64,

@@ -19,7 +19,8 @@ pub struct EnergyAccount {
     pub contact_j: f64,
     /// Work done on the model by prescribed motion and external loads.
     pub external_work_j: f64,
-    /// Kinetic energy carried away by spalled material (nodes that lost elements).
+    /// Energy carried away by spalled material: the kinetic energy of nodes that lost their
+    /// elements and the elastic energy of the penalty contacts that died with them.
     pub removed_j: f64,
     /// Total energy at the start.
     pub initial_j: f64,

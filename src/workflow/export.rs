@@ -96,6 +96,7 @@ pub fn stage_report(
             crushing_j: e.internal_j,
             damping_j: e.damping_j + e.hourglass_j,
             rebound_j,
+            spalled_j: e.removed_j,
             external_work_j: e.external_work_j,
             balance_error: r.balance_error,
         },
