@@ -3,7 +3,7 @@
 //! vibration, and detection of a time step above the stable one.
 
 use icecrush::material::{CrushableFoam, LinearElastic, Material, YieldCurve};
-use icecrush::mesh::{box_mesh, Constraint};
+use icecrush::mesh::{box_mesh, Constraint, NodeSet};
 use icecrush::solver::{
     ElementParams, ExplicitSolver, HexBlock, Kinematics, Model, SolverError, SolverParams,
 };
@@ -23,6 +23,34 @@ const M2: [[f64; 2]; 4] = [[0.0, 0.0], [0.015, 2.5e6], [0.5, 10.0e6], [1.0, 10.0
 
 fn curve_at(curve: &[[f64; 2]], e: f64) -> f64 {
     YieldCurve::new(curve).unwrap().eval(e)
+}
+
+/// One block of a linear elastic material (density kg/m3, E Pa, Poisson) on `nodes`, with
+/// its solver: viscous hourglass control 0.1, no bulk viscosity (undamped dynamics).
+fn undamped_elastic(
+    name: &str,
+    [density_kg_m3, youngs_modulus_pa, poisson_ratio]: [f64; 3],
+    nodes: NodeSet,
+    hexes: Vec<[u32; 8]>,
+    kin: Kinematics,
+) -> (Model, ExplicitSolver) {
+    let mat = Material::Elastic(LinearElastic {
+        density_kg_m3,
+        youngs_modulus_pa,
+        poisson_ratio,
+    });
+    let block = HexBlock::new(name, mat, hexes, kin, &nodes).unwrap();
+    let mut model = Model::new(nodes, vec![block]);
+    let params = SolverParams {
+        element: ElementParams {
+            hourglass_qh: 0.1,
+            bulk_q1: 0.0,
+            bulk_q2: 0.0,
+        },
+        ..Default::default()
+    };
+    let solver = ExplicitSolver::new(params, &mut model).unwrap();
+    (model, solver)
 }
 
 /// A column of `n` foam elements, bottom fixed, top driven down at `rate` then back up.
@@ -181,22 +209,13 @@ fn patch_test_on_distorted_mesh() {
         }
         nodes.prescribe(i, v);
     }
-    let mat = Material::Elastic(LinearElastic {
-        density_kg_m3: 7800.0,
-        youngs_modulus_pa: 2.0e11,
-        poisson_ratio: 0.3,
-    });
-    let block = HexBlock::new("steel", mat, hexes, Kinematics::General, &nodes).unwrap();
-    let mut model = Model::new(nodes, vec![block]);
-    let params = SolverParams {
-        element: ElementParams {
-            hourglass_qh: 0.1,
-            bulk_q1: 0.0,
-            bulk_q2: 0.0,
-        },
-        ..Default::default()
-    };
-    let mut solver = ExplicitSolver::new(params, &mut model).unwrap();
+    let (mut model, mut solver) = undamped_elastic(
+        "steel",
+        [7800.0, 2.0e11, 0.3],
+        nodes,
+        hexes,
+        Kinematics::General,
+    );
     for _ in 0..3 {
         solver.step(&mut model).unwrap();
     }
@@ -285,23 +304,13 @@ fn vibrating_block(poisson: f64) -> (Model, ExplicitSolver) {
             nodes.vz[i] = 0.2 * s;
         }
     }
-    let mat = Material::Elastic(LinearElastic {
-        density_kg_m3: 2700.0,
-        youngs_modulus_pa: 7.0e10,
-        poisson_ratio: poisson,
-    });
-    let block = HexBlock::new("al", mat, hexes, Kinematics::General, &nodes).unwrap();
-    let mut model = Model::new(nodes, vec![block]);
-    let params = SolverParams {
-        element: ElementParams {
-            hourglass_qh: 0.1,
-            bulk_q1: 0.0,
-            bulk_q2: 0.0,
-        },
-        ..Default::default()
-    };
-    let solver = ExplicitSolver::new(params, &mut model).unwrap();
-    (model, solver)
+    undamped_elastic(
+        "al",
+        [2700.0, 7.0e10, poisson],
+        nodes,
+        hexes,
+        Kinematics::General,
+    )
 }
 
 /// An undamped elastic block vibrating freely keeps its energy: without Poisson coupling no
@@ -409,22 +418,8 @@ fn crushed_column_step_follows_the_current_density_and_is_sharp() {
     nodes.set_constraints(bottom.iter().copied(), Constraint::Fixed);
     let (rho0, e_mod): (f64, f64) = (900.0, 9.0e9);
     let c0 = (e_mod / rho0).sqrt();
-    let mat = Material::Elastic(LinearElastic {
-        density_kg_m3: rho0,
-        youngs_modulus_pa: e_mod,
-        poisson_ratio: 0.0,
-    });
-    let block = HexBlock::new("ice", mat, hexes, Kinematics::Column, &nodes).unwrap();
-    let mut model = Model::new(nodes, vec![block]);
-    let params = SolverParams {
-        element: ElementParams {
-            hourglass_qh: 0.1,
-            bulk_q1: 0.0,
-            bulk_q2: 0.0,
-        },
-        ..Default::default()
-    };
-    let mut solver = ExplicitSolver::new(params, &mut model).unwrap();
+    let (mut model, mut solver) =
+        undamped_elastic("ice", [rho0, e_mod, 0.0], nodes, hexes, Kinematics::Column);
     // Crush to 40 % of the height at 0.2 m/s (ramped over 0.5 ms), then hold the top.
     let target_z = 0.4 * height;
     let t0 = solver.time_s();
