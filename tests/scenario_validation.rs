@@ -928,68 +928,65 @@ fn bodies_that_never_meet_are_rejected() {
 
 #[test]
 fn impact_vectors_and_bodies_are_checked() {
-    let e = err(&edit(
-        INTERFACE_IMPACT,
-        "velocity = [3.0, 0.0, 0.0]",
-        "velocity = [3.0, 0.0]",
-    ));
-    assert!(
-        e.key == "ship.velocity" && e.message.contains("expected 3 numbers"),
-        "{e}"
-    );
-    let e = err(&edit(INTERFACE_IMPACT, "mass = 7.1e6", "mass = 0.0"));
-    assert_eq!(e.key, "ship.mass", "{e}");
-    let e = err(&edit(
-        INTERFACE_IMPACT,
-        "added_mass = 0.6",
-        "added_mass = -0.1",
-    ));
-    assert_eq!(e.key, "ice.added_mass", "{e}");
-    let e = err(&edit(
-        INTERFACE_IMPACT,
-        "added_mass = 0.05",
-        "added_mass = 0.05\ninertia = [1.0, 1.0, 3.0]",
-    ));
-    assert!(
-        e.key == "ship.inertia" && e.message.contains("triangle"),
-        "{e}"
-    );
-    let e = err(&edit(
-        INTERFACE_IMPACT,
-        "added_mass = 0.6",
-        "added_mass = 0.6\ndimensions = [1.0, 8.0, 8.0]",
-    ));
-    assert!(
-        e.key == "process_surface.base" && e.message.contains("fit"),
-        "{e}"
-    );
-    let e = err(&edit(
-        INTERFACE_IMPACT,
-        "added_mass = 0.6",
-        "added_mass = 0.6\nshape = \"cube\"",
-    ));
-    assert_eq!(e.key, "ice.shape", "{e}");
-    let e = err(&edit(
-        INTERFACE_IMPACT,
-        "normal = [-1.0, 0.0, 0.0]",
-        "normal = [-1.0, 0.0, 0.0]\nsite = [-40.0, 0.0, 0.0]",
-    ));
-    assert_eq!(e.key, "impact.site", "{e}");
-    let e = err(&edit(
-        INTERFACE_IMPACT,
-        "normal = [-1.0, 0.0, 0.0]",
-        "normal = [-1.0, 0.0, 0.0]\nfriction = 2.0",
-    ));
-    assert_eq!(e.key, "impact.friction", "{e}");
-    let e = err(&edit(
-        INTERFACE_IMPACT,
-        "added_mass = 0.05",
-        "added_mass = 0.05\nposition = [10.0, 0.0, 0.0]",
-    ));
-    assert!(
-        e.key == "ship.position" && e.message.contains("outside"),
-        "{e}"
-    );
+    // (line of the interface example, its replacement, the key named, part of the message)
+    let cases = [
+        (
+            "velocity = [3.0, 0.0, 0.0]",
+            "velocity = [3.0, 0.0]",
+            "ship.velocity",
+            "expected 3 numbers",
+        ),
+        ("mass = 7.1e6", "mass = 0.0", "ship.mass", ""),
+        (
+            "added_mass = 0.6",
+            "added_mass = -0.1",
+            "ice.added_mass",
+            "",
+        ),
+        (
+            "added_mass = 0.05",
+            "added_mass = 0.05\ninertia = [1.0, 1.0, 3.0]",
+            "ship.inertia",
+            "triangle",
+        ),
+        (
+            "added_mass = 0.6",
+            "added_mass = 0.6\ndimensions = [1.0, 8.0, 8.0]",
+            "process_surface.base",
+            "fit",
+        ),
+        (
+            "added_mass = 0.6",
+            "added_mass = 0.6\nshape = \"cube\"",
+            "ice.shape",
+            "",
+        ),
+        (
+            "normal = [-1.0, 0.0, 0.0]",
+            "normal = [-1.0, 0.0, 0.0]\nsite = [-40.0, 0.0, 0.0]",
+            "impact.site",
+            "",
+        ),
+        (
+            "normal = [-1.0, 0.0, 0.0]",
+            "normal = [-1.0, 0.0, 0.0]\nfriction = 2.0",
+            "impact.friction",
+            "",
+        ),
+        (
+            "added_mass = 0.05",
+            "added_mass = 0.05\nposition = [10.0, 0.0, 0.0]",
+            "ship.position",
+            "outside",
+        ),
+    ];
+    for (from, to, key, needle) in cases {
+        let e = err(&edit(INTERFACE_IMPACT, from, to));
+        assert!(
+            e.key == key && e.message.contains(needle),
+            "`{from}` -> `{to}`: expected {key} ({needle}), got: {e}"
+        );
+    }
     let s = ok(&edit(
         INTERFACE_IMPACT,
         "added_mass = 0.05",
