@@ -52,7 +52,8 @@ sample_interval = 0.0005
     parse(&text, "impact-test.toml").unwrap_or_else(|e| panic!("test scenario invalid: {e}"))
 }
 
-fn impact(s: &Scenario) -> (StageResult, f64) {
+/// Runs the impact; returns the stage and the driver as it ended.
+fn impact_run(s: &Scenario) -> (StageResult, RigidBodyDriver) {
     let RunKind::Impact(i) = &s.kind else {
         unreachable!()
     };
@@ -73,6 +74,11 @@ fn impact(s: &Scenario) -> (StageResult, f64) {
         "impact did not end: {}",
         r.end.describe()
     );
+    (r, driver)
+}
+
+fn impact(s: &Scenario) -> (StageResult, f64) {
+    let (r, _) = impact_run(s);
     let momentum = r
         .series("momentum_error")
         .unwrap()
@@ -358,5 +364,101 @@ fn impact_site_found_from_the_shapes() {
         "peak force {:.4} MN (site found) vs {:.4} MN (site given)",
         b.peak_force_n / 1e6,
         a.peak_force_n / 1e6
+    );
+}
+
+/// An oblique impact (the ship slides along the ice face at 1 m/s while closing at 2.5 m/s)
+/// with hull friction: the friction impulse stays within the Coulomb bound, `mu` times the
+/// normal impulse, and is a large part of it (the hull slides until the friction torque
+/// has spun the ice so that the contact point sticks); it drags the ice along the face,
+/// takes energy out (booked, so the system still balances) and conserves momentum. Without
+/// friction the ice gets no tangential velocity.
+#[test]
+fn hull_friction_is_coulomb_and_balanced() {
+    let text = |mu: f64| {
+        let pyramid = Pyramid {
+            base_m: 1.0,
+            slope_deg: 20.0,
+            layers: 6,
+            layer_m: 0.05,
+            element_m: 0.125,
+            elements_per_layer: 1,
+        };
+        pyramid.text("oblique")
+            + &format!(
+                r#"
+[plate]
+kind = "rigid"
+[ship]
+mass = 4.0e6
+velocity = [2.5, 1.0, 0.0]
+added_mass = 0.05
+[ice]
+mass = 3.0e5
+velocity = [0.0, 0.0, 0.0]
+added_mass = 0.6
+dimensions = [8.0, 8.0, 6.0]
+[impact]
+normal = [-1.0, 0.0, 0.0]
+friction = {mu}
+max_duration = 0.5
+[solver]
+sample_interval = 0.0005
+"#
+            )
+    };
+    let run = |mu: f64| {
+        let s = parse(&text(mu), "oblique.toml").unwrap();
+        impact_run(&s)
+    };
+    let (r0, d0) = run(0.0);
+    let vy0 = d0.pair().ice_state().velocity_m_s[1];
+    assert!(
+        vy0.abs() < 1e-9,
+        "no friction: the ice slid off at {vy0} m/s"
+    );
+    assert_eq!(d0.pair().friction_work_j(), 0.0);
+
+    let mu = 0.1;
+    let (r, d) = run(mu);
+    let pair = d.pair();
+    let jt = pair.friction_impulse_ns();
+    let jt_len = (jt[0] * jt[0] + jt[1] * jt[1] + jt[2] * jt[2]).sqrt();
+    eprintln!(
+        "friction {mu}: normal impulse {:.4e} N s, friction impulse {jt:?} ({:.3} of mu x \
+         normal), friction work {:.4e} J, balance {:.3} %",
+        r.impulse_ns,
+        jt_len / (mu * r.impulse_ns),
+        pair.friction_work_j(),
+        100.0 * r.balance_error
+    );
+    assert!(
+        jt_len <= mu * r.impulse_ns * (1.0 + 1e-9) && jt_len > 0.3 * mu * r.impulse_ns,
+        "friction impulse {jt_len:.4e} N s vs the Coulomb bound {:.4e} N s",
+        mu * r.impulse_ns
+    );
+    assert!(
+        jt[1] < 0.0,
+        "friction on the ship must oppose its sliding (+y): {jt:?}"
+    );
+    let vy = pair.ice_state().velocity_m_s[1];
+    assert!(vy > 0.0, "the ice was not dragged along the face: {vy} m/s");
+    assert!(pair.friction_work_j() > 0.0, "friction took no energy out");
+    assert!(
+        r.balance_error.abs() < 0.01,
+        "system energy balance {:.3} % with friction",
+        100.0 * r.balance_error
+    );
+    assert!(
+        d.momentum_error() < 1e-9,
+        "momentum error {:.3e} with friction",
+        d.momentum_error()
+    );
+    // Friction takes energy from the relative motion: the hull penetrates less deeply.
+    assert!(
+        r.max_penetration_m < r0.max_penetration_m,
+        "penetration {:.4} m with friction vs {:.4} m without",
+        r.max_penetration_m,
+        r0.max_penetration_m
     );
 }

@@ -182,6 +182,7 @@ fn report(series: &[(String, Series)], maps: &[PressureMap], complete: bool) -> 
                         damping_j: 0.05e6,
                         rebound_j: 0.046e6,
                         spalled_j: 0.0,
+                        friction_j: 0.0,
                         external_work_j: 0.0,
                         balance_error: 0.004,
                     },

@@ -669,3 +669,59 @@ fn pair_rejects_unphysical_input() {
     assert!(matches!(neg, Err(CouplingError::InvalidLoad(_))), "{neg:?}");
     assert_eq!(pair.time_s(), 0.0, "a rejected load must not advance time");
 }
+
+/// Hull friction on a constant normal load: while the hull slides over the ice the friction
+/// impulse is exactly `mu F t` against the sliding; a load large enough to stop the sliding
+/// within the run leaves it stuck (no reversal) with less than `mu F t`.
+#[test]
+fn friction_slides_at_mu_f_and_sticks_without_reversal() {
+    let (mut ship, ice, geom) = central_pair();
+    ship.velocity_m_s = [3.0, 0.5, 0.0];
+    let (mu, f, dt, steps) = (0.2, 1.0e6, 1.0e-4, 100);
+    let load = PatchLoad {
+        force_n: f,
+        centroid_offset_m: [0.0, 0.0],
+    };
+    let mut pair = RigidBodyPair::new(&ship, &ice, &geom, dt).unwrap();
+    pair.set_friction(mu).unwrap();
+    let slide0 = pair.sliding_velocity_m_s();
+    for _ in 0..steps {
+        pair.step(&load).unwrap();
+    }
+    let jt = pair.friction_impulse_ns();
+    let bound = mu * f * dt * steps as f64;
+    assert!(
+        (-jt[1] / bound - 1.0).abs() < 1e-9 && jt[0].abs() + jt[2].abs() < 1e-5 * bound,
+        "sliding: friction impulse {jt:?} N s vs mu F t = {bound} N s along -y (the frame \
+         turns with the ice by micro-radians)"
+    );
+    let slide = pair.sliding_velocity_m_s();
+    assert!(
+        slide[1] > 0.0 && slide[1] < slide0[1],
+        "sliding {:.4} m/s -> {:.4} m/s: friction slows it, still sliding",
+        slide0[1],
+        slide[1]
+    );
+
+    let mut stuck = RigidBodyPair::new(&ship, &ice, &geom, dt).unwrap();
+    stuck.set_friction(1.0).unwrap();
+    let heavy = PatchLoad {
+        force_n: 2.0e8,
+        centroid_offset_m: [0.0, 0.0],
+    };
+    for _ in 0..steps {
+        stuck.step(&heavy).unwrap();
+        let v = stuck.sliding_velocity_m_s();
+        assert!(v[1] >= -1e-9, "the sliding reversed: {v:?} m/s");
+    }
+    let v = stuck.sliding_velocity_m_s();
+    let jt = stuck.friction_impulse_ns();
+    assert!(
+        v[1].abs() < 1e-4 * slide0[1] && -jt[1] < 1.0 * 2.0e8 * dt * steps as f64,
+        "stuck: sliding {v:?} m/s, friction impulse {jt:?} N s"
+    );
+    assert!(
+        stuck.friction_work_j() > 0.0 && pair.friction_work_j() > 0.0,
+        "friction dissipates"
+    );
+}

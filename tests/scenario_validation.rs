@@ -295,20 +295,27 @@ fn interface_impact_example_is_valid() {
     assert_eq!(imp.ship.inertia_kg_m2, expected);
 }
 
-/// Hull friction is not modelled: asking for it is an error naming the key, not ignored.
+/// Hull friction is read (a Coulomb coefficient in [0, 1]); outside that range it is an
+/// error naming the key.
 #[test]
-fn hull_friction_is_refused_not_dropped() {
+fn hull_friction_is_read_and_checked() {
     let text = edit(
         INTERFACE_IMPACT,
         "normal = [-1.0, 0.0, 0.0]",
-        "normal = [-1.0, 0.0, 0.0]\nfriction = 0.1",
+        "normal = [-1.0, 0.0, 0.0]\nfriction = 0.15",
     );
-    let e = scenario::parse(&text, "test.toml").expect_err("friction > 0 must be refused");
-    let msg = e.to_string();
-    assert!(
-        msg.contains("impact.friction") && msg.contains("not modelled"),
-        "message: {msg}"
+    let s = ok(&text);
+    let RunKind::Impact(imp) = &s.kind else {
+        panic!("impact")
+    };
+    assert_eq!(imp.friction, 0.15);
+    let text = edit(
+        INTERFACE_IMPACT,
+        "normal = [-1.0, 0.0, 0.0]",
+        "normal = [-1.0, 0.0, 0.0]\nfriction = -0.1",
     );
+    let e = err(&text);
+    assert_eq!(e.key, "impact.friction", "{e}");
 }
 
 #[test]

@@ -45,6 +45,10 @@ pub trait PlateDriver {
     fn kinetic_energy_j(&self) -> f64 {
         0.0
     }
+    /// Energy the driver dissipated itself (hull friction), J.
+    fn dissipated_j(&self) -> f64 {
+        0.0
+    }
     /// Relative velocity of the plate towards the ice now, m/s.
     fn approach_speed(&self) -> f64 {
         -self.plate_velocity()

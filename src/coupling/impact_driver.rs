@@ -49,6 +49,8 @@ const COLUMNS: &[&str] = &[
     "ice_vz_m_s",
     "ice_spin_rad_s",
     "bodies_kinetic_j",
+    "sliding_speed_m_s",
+    "friction_j",
     "momentum_error",
 ];
 
@@ -92,6 +94,10 @@ impl PlateDriver for RigidBodyDriver {
         self.pair.kinetic_energy()
     }
 
+    fn dissipated_j(&self) -> f64 {
+        self.pair.friction_work_j()
+    }
+
     fn approach_speed(&self) -> f64 {
         self.pair.approach_speed()
     }
@@ -114,6 +120,11 @@ impl PlateDriver for RigidBodyDriver {
             i.velocity_m_s[2],
             (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt(),
             self.pair.kinetic_energy(),
+            {
+                let v = self.pair.sliding_velocity_m_s();
+                (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+            },
+            self.pair.friction_work_j(),
             self.momentum_error(),
         ]);
     }

@@ -19,6 +19,16 @@
 //!   the ice. The hull point is the ship material point that coincides with the site at
 //!   the start; [`RigidBodyPair::approach_m`] is its approach towards the site along `-n`.
 //!
+//! # Hull friction
+//! With a Coulomb coefficient `mu` ([`RigidBodyPair::set_friction`]) the contact also
+//! carries a tangential force against the relative sliding of hull and ice at the contact
+//! point. Each step it is the impulse that stops the sliding within the step, at most
+//! `mu F dt` (stick or slip, never a reversal): `J = min(mu F dt, |v_t| / w_t)` along
+//! `-v_t / |v_t|` on the ship and the opposite on the ice, `w_t` the pair's compliance
+//! along that direction at the point (both bodies' translation, with the added mass, and
+//! rotation). The energy it takes out, `J (v_t + v_t') / 2` per step with the sliding
+//! speeds before and after, is kept as [`RigidBodyPair::friction_work_j`].
+//!
 //! # Added mass
 //! The hydrodynamic added mass `a_n M` acts on translation along the impact normal only,
 //! so a body's translational inertia is anisotropic: `M_t = M (I + a_n e e^T)` with `e`
@@ -39,7 +49,7 @@ use rapier3d_f64::prelude::{
     MassProperties, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle,
 };
 
-use super::body::{rpy_deg_from_rotation, tangent_axes_v, v3, world_inertia};
+use super::body::{rpy_deg_from_rotation, tangent_axes_v, v3, world_inertia, world_inv_inertia};
 use super::{BodySpec, CouplingError, ImpactGeometry};
 
 /// What the process-surface patch gives back each step (from the FEM, in the patch frame).
@@ -114,6 +124,12 @@ pub struct RigidBodyPair {
     /// stays constant; `time_offset_s` holds the time reached before the last change).
     steps: u64,
     time_offset_s: f64,
+    /// Coulomb friction coefficient hull-ice.
+    friction: f64,
+    /// Energy dissipated by friction so far, J.
+    friction_j: f64,
+    /// Tangential (friction) impulse on the ship so far, world (N s).
+    friction_impulse: DVec3,
 }
 
 impl std::fmt::Debug for RigidBodyPair {
@@ -213,7 +229,54 @@ impl RigidBodyPair {
             dt_s,
             steps: 0,
             time_offset_s: 0.0,
+            friction: 0.0,
+            friction_j: 0.0,
+            friction_impulse: DVec3::ZERO,
         })
+    }
+
+    /// Sets the Coulomb friction coefficient between hull and ice, in [0, 1] (default 0).
+    pub fn set_friction(&mut self, mu: f64) -> Result<(), CouplingError> {
+        if !(mu.is_finite() && (0.0..=1.0).contains(&mu)) {
+            return Err(CouplingError::InvalidParameter(format!(
+                "friction coefficient {mu} must be in [0, 1]"
+            )));
+        }
+        self.friction = mu;
+        Ok(())
+    }
+
+    /// Energy dissipated by hull friction so far, J (>= 0).
+    pub fn friction_work_j(&self) -> f64 {
+        self.friction_j
+    }
+
+    /// Relative sliding velocity of the hull over the ice at the site now, world (m/s).
+    pub fn sliding_velocity_m_s(&self) -> [f64; 3] {
+        let (site, n) = self.site_and_normal();
+        self.sliding_velocity(site, n).to_array()
+    }
+
+    /// Friction impulse on the ship so far, world (N s); the ice received the opposite.
+    pub fn friction_impulse_ns(&self) -> [f64; 3] {
+        self.friction_impulse.to_array()
+    }
+
+    /// Relative sliding velocity of the hull over the ice at `point` (world), m/s: the
+    /// part of `v_ship - v_ice` there that is tangent to `n`.
+    fn sliding_velocity(&self, point: DVec3, n: DVec3) -> DVec3 {
+        let v = self.velocity_at(self.ship, point) - self.velocity_at(self.ice, point);
+        v - n * v.dot(n)
+    }
+
+    /// One body's compliance (1/kg) along the unit direction `d` at `point`: translation
+    /// with the added mass along the normal, and rotation.
+    fn compliance_along(&self, h: RigidBodyHandle, aux: &BodyAux, point: DVec3, d: DVec3) -> f64 {
+        let rb = &self.world.bodies[h];
+        let de = d.dot(self.added_dir);
+        let translation = (1.0 - aux.added / (1.0 + aux.added) * de * de) / aux.mass_kg;
+        let rd = (point - rb.position().translation).cross(d);
+        translation + rd.dot(world_inv_inertia(rb.position().rotation, aux.inertia) * rd)
     }
 
     fn pose(&self, h: RigidBodyHandle) -> Pose {
@@ -290,7 +353,21 @@ impl RigidBodyPair {
         let ice_pose = self.pose(self.ice);
         let point = ice_pose.transform_point(self.site_ice + self.t1_ice * c1 + self.t2_ice * c2);
         let n = ice_pose.rotation * self.normal_ice;
-        let f_ship = n * f;
+        let mut f_ship = n * f;
+        // Friction: the impulse that stops the sliding within the step, at most mu F dt.
+        let mut slip = None;
+        if self.friction > 0.0 && f > 0.0 {
+            let vt = self.sliding_velocity(point, n);
+            let speed = vt.length();
+            if speed > 0.0 {
+                let d = vt / speed;
+                let w = self.compliance_along(self.ship, &self.ship_aux, point, d)
+                    + self.compliance_along(self.ice, &self.ice_aux, point, d);
+                let j = (self.friction * f * self.dt_s).min(speed / w);
+                f_ship -= d * (j / self.dt_s);
+                slip = Some((d, speed, j));
+            }
+        }
         let loads = [
             (self.ship, self.ship_aux, f_ship),
             (self.ice, self.ice_aux, -f_ship),
@@ -306,6 +383,11 @@ impl RigidBodyPair {
         }
         self.world.step();
         self.steps += 1;
+        if let Some((d, speed, j)) = slip {
+            let after = self.sliding_velocity(point, n).dot(d);
+            self.friction_j += j * 0.5 * (speed + after);
+            self.friction_impulse -= d * j;
+        }
         for h in [self.ship, self.ice] {
             let rb = &self.world.bodies[h];
             let ok = rb.is_enabled()

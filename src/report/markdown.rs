@@ -200,9 +200,9 @@ fn energy_section(out: &mut String, r: &Report) {
     let _ = writeln!(out, "## Energy\n");
     let _ = writeln!(
         out,
-        "| Stage | Initial kinetic (kJ) | Crushing (kJ) | Damping (kJ) | Rebound (kJ) | Spalled (kJ) | External work (kJ) | Balance error (%) |"
+        "| Stage | Initial kinetic (kJ) | Crushing (kJ) | Damping (kJ) | Rebound (kJ) | Spalled (kJ) | Friction (kJ) | External work (kJ) | Balance error (%) |"
     );
-    let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     let mut flagged = Vec::new();
     for s in &r.stages {
         let e = &s.energy;
@@ -215,13 +215,14 @@ fn energy_section(out: &mut String, r: &Report) {
         };
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             cell(&s.name),
             sig(e.initial_kinetic_j * 1e-3),
             sig(e.crushing_j * 1e-3),
             sig(e.damping_j * 1e-3),
             sig(e.rebound_j * 1e-3),
             sig(e.spalled_j * 1e-3),
+            sig(e.friction_j * 1e-3),
             sig(e.external_work_j * 1e-3),
             be
         );

@@ -105,6 +105,9 @@ pub struct EnergyReport {
     /// elastic energy of the contacts that died with it, J.
     #[serde(deserialize_with = "f64_or_nan")]
     pub spalled_j: f64,
+    /// Energy dissipated by hull friction (`impact.friction`), J.
+    #[serde(deserialize_with = "f64_or_nan")]
+    pub friction_j: f64,
     /// Work of prescribed motion or external forces, J.
     #[serde(deserialize_with = "f64_or_nan")]
     pub external_work_j: f64,

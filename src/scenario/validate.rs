@@ -624,14 +624,6 @@ fn impact(
         Range::closed(0.0, 1.0),
         "Coulomb coefficient",
     )?;
-    if friction > 0.0 {
-        // Not silently dropped: hull friction is not in the coupling yet.
-        return Err(cx.invalid(
-            "impact.friction",
-            format!("{friction}"),
-            "friction along the hull is not modelled yet: remove the key or set it to 0",
-        ));
-    }
     let c = ice.position_m;
     let (site, site_given) = match &rm.site {
         Some(s) => {

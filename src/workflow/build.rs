@@ -177,7 +177,9 @@ pub fn bodies(i: &ImpactSpec) -> anyhow::Result<(BodySpec, BodySpec, ImpactGeome
 /// The rigid-body driver of an impact scenario, stepping with `dt_s` at first.
 pub fn impact_driver(i: &ImpactSpec, dt_s: f64) -> anyhow::Result<RigidBodyDriver> {
     let (ship, ice, geom) = bodies(i)?;
-    let pair =
+    let mut pair =
         RigidBodyPair::new(&ship, &ice, &geom, dt_s).map_err(|e| anyhow::anyhow!("impact: {e}"))?;
+    pair.set_friction(i.friction)
+        .map_err(|e| anyhow::anyhow!("impact.friction: {e}"))?;
     Ok(RigidBodyDriver::new(pair, i.max_duration_s))
 }

@@ -97,6 +97,7 @@ pub fn stage_report(
             damping_j: e.damping_j + e.hourglass_j,
             rebound_j,
             spalled_j: e.removed_j,
+            friction_j: r.driver_dissipated_j,
             external_work_j: e.external_work_j,
             balance_error: r.balance_error,
         },

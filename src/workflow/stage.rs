@@ -123,6 +123,8 @@ pub struct StageResult {
     /// Kinetic energy of the driver's bodies at the start and at the end, J.
     pub driver_initial_kinetic_j: f64,
     pub driver_final_kinetic_j: f64,
+    /// Energy the driver dissipated (hull friction), J.
+    pub driver_dissipated_j: f64,
     /// Energy balance error of the whole system (patch and bodies), fraction.
     pub balance_error: f64,
     pub spalls: Vec<SpallRecord>,
@@ -226,7 +228,7 @@ pub fn run_stage(
     let system_balance = |patch: &Patch, driver: &dyn PlateDriver| -> f64 {
         let e = &patch.energy;
         if ke0_driver > 0.0 {
-            let total = e.total_j() + driver.kinetic_energy_j();
+            let total = e.total_j() + driver.kinetic_energy_j() + driver.dissipated_j();
             let initial = e.initial_j + ke0_driver;
             (total - initial) / e.external_work_j.abs().max(1e-9 * initial)
         } else {
@@ -252,6 +254,7 @@ pub fn run_stage(
         energy: patch.energy,
         driver_initial_kinetic_j: ke0_driver,
         driver_final_kinetic_j: ke0_driver,
+        driver_dissipated_j: 0.0,
         balance_error: 0.0,
         spalls: Vec::new(),
         maps: Vec::new(),
@@ -410,6 +413,7 @@ pub fn run_stage(
     }
     r.energy = patch.energy;
     r.driver_final_kinetic_j = driver.kinetic_energy_j();
+    r.driver_dissipated_j = driver.dissipated_j();
     r.balance_error = system_balance(&patch, driver);
     r.final_approach_speed_m_s = driver.approach_speed();
     r.mean_hard_pressure_pa = if hard_p_n > 0 {
