@@ -16,6 +16,17 @@ use icecrush::workflow::{
 
 /// A small patch (about 1,500 hexahedra) and a rigid hull panel.
 fn scenario(ship_mass: f64, speed: f64, ice_mass: f64, site: Option<[f64; 3]>) -> Scenario {
+    scenario_with(ship_mass, [speed, 0.0, 0.0], ice_mass, site, 0.0)
+}
+
+/// [`scenario`] with any ship velocity (m/s, world) and a hull friction coefficient.
+fn scenario_with(
+    ship_mass: f64,
+    velocity: [f64; 3],
+    ice_mass: f64,
+    site: Option<[f64; 3]>,
+    friction: f64,
+) -> Scenario {
     let site = site.map_or(String::new(), |s| {
         format!("site = [{}, {}, {}]", s[0], s[1], s[2])
     });
@@ -27,6 +38,7 @@ fn scenario(ship_mass: f64, speed: f64, ice_mass: f64, site: Option<[f64; 3]>) -
         element_m: 0.125,
         elements_per_layer: 1,
     };
+    let [vx, vy, vz] = velocity;
     let text = pyramid.text("impact test")
         + &format!(
             r#"
@@ -34,7 +46,7 @@ fn scenario(ship_mass: f64, speed: f64, ice_mass: f64, site: Option<[f64; 3]>) -
 kind = "rigid"
 [ship]
 mass = {ship_mass:e}
-velocity = [{speed}, 0.0, 0.0]
+velocity = [{vx}, {vy}, {vz}]
 added_mass = 0.05
 [ice]
 mass = {ice_mass:e}
@@ -44,6 +56,7 @@ dimensions = [8.0, 8.0, 6.0]
 [impact]
 normal = [-1.0, 0.0, 0.0]
 {site}
+friction = {friction}
 max_duration = 0.5
 [solver]
 sample_interval = 0.0005
@@ -375,42 +388,7 @@ fn impact_site_found_from_the_shapes() {
 /// friction the ice gets no tangential velocity.
 #[test]
 fn hull_friction_is_coulomb_and_balanced() {
-    let text = |mu: f64| {
-        let pyramid = Pyramid {
-            base_m: 1.0,
-            slope_deg: 20.0,
-            layers: 6,
-            layer_m: 0.05,
-            element_m: 0.125,
-            elements_per_layer: 1,
-        };
-        pyramid.text("oblique")
-            + &format!(
-                r#"
-[plate]
-kind = "rigid"
-[ship]
-mass = 4.0e6
-velocity = [2.5, 1.0, 0.0]
-added_mass = 0.05
-[ice]
-mass = 3.0e5
-velocity = [0.0, 0.0, 0.0]
-added_mass = 0.6
-dimensions = [8.0, 8.0, 6.0]
-[impact]
-normal = [-1.0, 0.0, 0.0]
-friction = {mu}
-max_duration = 0.5
-[solver]
-sample_interval = 0.0005
-"#
-            )
-    };
-    let run = |mu: f64| {
-        let s = parse(&text(mu), "oblique.toml").unwrap();
-        impact_run(&s)
-    };
+    let run = |mu: f64| impact_run(&scenario_with(4.0e6, [2.5, 1.0, 0.0], 3.0e5, None, mu));
     let (r0, d0) = run(0.0);
     let vy0 = d0.pair().ice_state().velocity_m_s[1];
     assert!(
