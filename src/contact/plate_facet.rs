@@ -103,7 +103,7 @@ impl PlateFacetContact {
         let mut e = 0.0;
         for i in 0..self.node.len() {
             let depth = self.penetration(i, nodes, plate);
-            let d = depth - self.offset[i].min(depth.max(0.0));
+            let d = depth - ignored_penetration(self.offset[i], depth);
             if d > 0.0 {
                 e += 0.5 * self.stiffness[i] * d * d;
             }
@@ -118,10 +118,7 @@ impl PlateFacetContact {
             let n = self.node[i] as usize;
             let p = &self.point[i];
             let depth = nodes.z[n] - plate.lower_surface_z_at(p);
-            let off = self.offset[i];
-            if off > 0.0 {
-                self.offset[i] = off.min(depth.max(0.0));
-            }
+            self.offset[i] = ignored_penetration(self.offset[i], depth);
             let d = depth - self.offset[i];
             if d <= 0.0 {
                 self.force[i] = 0.0;
@@ -139,6 +136,13 @@ impl PlateFacetContact {
         }
         out
     }
+}
+
+/// The ignored initial penetration (IGNORE = 1) of a node whose `offset` (m) was ignored so
+/// far, at penetration `depth_m`: it only shrinks, as the node backs out of the plate.
+#[inline]
+fn ignored_penetration(offset_m: f64, depth_m: f64) -> f64 {
+    offset_m.min(depth_m.max(0.0))
 }
 
 #[cfg(test)]

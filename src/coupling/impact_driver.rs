@@ -1,3 +1,4 @@
+use super::body::v3;
 use super::{EndReason, PatchLoad, PlateDriver, RigidBodyPair};
 
 /// Two rigid bodies drive the plate: every step the relative approach of hull and ice
@@ -27,10 +28,9 @@ impl RigidBodyDriver {
 
     /// Total momentum (with added mass) now minus at the start, relative to the start.
     pub fn momentum_error(&self) -> f64 {
-        let p = self.pair.momentum();
-        let p0 = self.initial_momentum;
-        let d = ((p[0] - p0[0]).powi(2) + (p[1] - p0[1]).powi(2) + (p[2] - p0[2]).powi(2)).sqrt();
-        let r = (p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]).sqrt();
+        let p0 = v3(self.initial_momentum);
+        let d = (v3(self.pair.momentum()) - p0).length();
+        let r = p0.length();
         if r > 0.0 {
             d / r
         } else {
@@ -118,12 +118,9 @@ impl PlateDriver for RigidBodyDriver {
             i.velocity_m_s[0],
             i.velocity_m_s[1],
             i.velocity_m_s[2],
-            (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt(),
+            v3(w).length(),
             self.pair.kinetic_energy(),
-            {
-                let v = self.pair.sliding_velocity_m_s();
-                (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-            },
+            v3(self.pair.sliding_velocity_m_s()).length(),
             self.pair.friction_work_j(),
             self.momentum_error(),
         ]);

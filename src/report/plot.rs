@@ -422,6 +422,19 @@ impl Frame {
         }
     }
 
+    /// The dashes of [`Frame::dashes`] as path elements drawn in `style`.
+    fn dashed(
+        &self,
+        points: &[(f64, f64)],
+        on_px: f64,
+        off_px: f64,
+        style: ShapeStyle,
+    ) -> impl Iterator<Item = PathElement<(f64, f64)>> {
+        self.dashes(points, on_px, off_px)
+            .into_iter()
+            .map(move |d| PathElement::new(d.to_vec(), style))
+    }
+
     /// The dashes (`on_px` drawn, `off_px` skipped, pixels) along the polyline `points`.
     fn dashes(&self, points: &[(f64, f64)], on_px: f64, off_px: f64) -> Vec<[(f64, f64); 2]> {
         let to_px = |p: &(f64, f64)| ((p.0 - self.x0) * self.sx, (p.1 - self.y0) * self.sy);
@@ -498,23 +511,15 @@ fn draw_line_chart(root: &Area<'_>, c: &LineChart) -> Result<(), String> {
 
     let frame = Frame::new(&xr, &yr, chart.plotting_area().dim_in_pixel());
     for &(y, col) in &c.hlines {
-        let dashes = frame.dashes(&[(xr.start, y), (xr.end, y)], 10.0, 6.0);
+        let line = [(xr.start, y), (xr.end, y)];
         chart
-            .draw_series(
-                dashes
-                    .into_iter()
-                    .map(|d| PathElement::new(d.to_vec(), col.stroke_width(2))),
-            )
+            .draw_series(frame.dashed(&line, 10.0, 6.0, col.stroke_width(2)))
             .map_err(e2s)?;
     }
     for &(x, col) in &c.vlines {
-        let dashes = frame.dashes(&[(x, yr.start), (x, yr.end)], 8.0, 6.0);
+        let line = [(x, yr.start), (x, yr.end)];
         chart
-            .draw_series(
-                dashes
-                    .into_iter()
-                    .map(|d| PathElement::new(d.to_vec(), col.mix(0.8).stroke_width(1))),
-            )
+            .draw_series(frame.dashed(&line, 8.0, 6.0, col.mix(0.8).stroke_width(1)))
             .map_err(e2s)?;
     }
     for k in &c.curves {
@@ -524,12 +529,7 @@ fn draw_line_chart(root: &Area<'_>, c: &LineChart) -> Result<(), String> {
             let style = k.color.stroke_width(2);
             let anno = if k.dashed {
                 chart
-                    .draw_series(
-                        frame
-                            .dashes(&pts, 10.0, 6.0)
-                            .into_iter()
-                            .map(|d| PathElement::new(d.to_vec(), style)),
-                    )
+                    .draw_series(frame.dashed(&pts, 10.0, 6.0, style))
                     .map_err(e2s)?
             } else {
                 // Segment by segment: plotters joins the segments of a wide polyline with
