@@ -4,15 +4,11 @@
 
 mod common;
 
-use std::sync::atomic::AtomicBool;
-
-use common::Pyramid;
+use common::{run_quietly, Pyramid};
 
 use icecrush::coupling::{effective_mass, PlateDriver, PrescribedMotion, RigidBodyDriver};
 use icecrush::scenario::{parse, RunKind, Scenario};
-use icecrush::workflow::{
-    build_patch, impact_driver, run_stage, stage_spec, NoProgress, NoSink, StageResult,
-};
+use icecrush::workflow::{build_patch, impact_driver, stage_spec, StageResult};
 
 /// A small patch (about 1,500 hexahedra) and a rigid hull panel.
 fn scenario(ship_mass: f64, speed: f64, ice_mass: f64, site: Option<[f64; 3]>) -> Scenario {
@@ -74,14 +70,7 @@ fn impact_run(s: &Scenario) -> (StageResult, RigidBodyDriver) {
     let mut patch = build_patch(&spec).unwrap();
     let mut driver: RigidBodyDriver = impact_driver(i, patch.next_dt()).unwrap();
     patch.start_plate(driver.plate_velocity()).unwrap();
-    let r = run_stage(
-        &spec,
-        patch,
-        &mut driver,
-        &mut NoSink,
-        &NoProgress,
-        &AtomicBool::new(false),
-    );
+    let r = run_quietly(&spec, patch, &mut driver);
     assert!(
         r.end.is_complete(),
         "impact did not end: {}",
@@ -105,14 +94,7 @@ fn prescribed(s: &Scenario, rate: f64, duration: f64) -> StageResult {
     let mut patch = build_patch(&spec).unwrap();
     let mut driver = PrescribedMotion::new(rate, duration);
     patch.start_plate(driver.plate_velocity()).unwrap();
-    run_stage(
-        &spec,
-        patch,
-        &mut driver,
-        &mut NoSink,
-        &NoProgress,
-        &AtomicBool::new(false),
-    )
+    run_quietly(&spec, patch, &mut driver)
 }
 
 /// Linear interpolation of a sampled series at `t`.
@@ -163,14 +145,7 @@ fn heavy_central_impact_reproduces_prescribed_motion() {
         }
     }
     let mut limited = Limited(&mut driver, 0.06);
-    let a = run_stage(
-        &spec_short,
-        patch,
-        &mut limited,
-        &mut NoSink,
-        &NoProgress,
-        &AtomicBool::new(false),
-    );
+    let a = run_quietly(&spec_short, patch, &mut limited);
     let b = prescribed(&s, 1.0, 0.06);
     let (ta, fa) = (a.series("time_s").unwrap(), a.series("force_n").unwrap());
     let (tb, fb) = (b.series("time_s").unwrap(), b.series("force_n").unwrap());

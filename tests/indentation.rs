@@ -19,7 +19,6 @@
 
 mod common;
 
-use std::sync::atomic::AtomicBool;
 use std::sync::OnceLock;
 
 use icecrush::coupling::{PlateDriver, PrescribedMotion};
@@ -27,7 +26,9 @@ use icecrush::geometry::{top_surface_z, FacetSet, FacetShape as GeomFacet, Pyram
 use icecrush::report::PressureMap;
 use icecrush::scenario::{self, parse, FacetShape, PlateSpec, RunKind, Scenario};
 use icecrush::spall::SpallTrigger;
-use icecrush::workflow::{build_patch, run_stage, stage_spec, NoProgress, NoSink, StageResult};
+use icecrush::workflow::{build_patch, stage_spec, StageResult};
+
+use common::run_quietly;
 
 // ---------------------------------------------------------------------------------------
 // The paper's model (scenarios/pyramid_indentation.toml) and coarse variants of it.
@@ -184,14 +185,7 @@ fn run_text(text: &str, what: &str) -> StageResult {
     patch
         .start_plate(driver.plate_velocity())
         .unwrap_or_else(|e| panic!("{what}: {e}"));
-    let r = run_stage(
-        &spec,
-        patch,
-        &mut driver,
-        &mut NoSink,
-        &NoProgress,
-        &AtomicBool::new(false),
-    );
+    let r = run_quietly(&spec, patch, &mut driver);
     assert!(r.end.is_complete(), "{what}: {}", r.end.describe());
     eprintln!(
         "{what}: {} hexahedra, {} shells, {} steps (mean dt {:.3e} s), {:.1} s wall",

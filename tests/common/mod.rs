@@ -1,6 +1,24 @@
 //! Scenario texts shared by the integration tests: the paper's ice and small pyramids.
 #![allow(dead_code)]
 
+use std::sync::atomic::AtomicBool;
+
+use icecrush::coupling::PlateDriver;
+use icecrush::patch::Patch;
+use icecrush::workflow::{run_stage, NoProgress, NoSink, StageResult, StageSpec};
+
+/// Runs a stage with no sample sink, no progress bar and no cancellation.
+pub fn run_quietly(spec: &StageSpec, patch: Patch, driver: &mut dyn PlateDriver) -> StageResult {
+    run_stage(
+        spec,
+        patch,
+        driver,
+        &mut NoSink,
+        &NoProgress,
+        &AtomicBool::new(false),
+    )
+}
+
 /// `[ice_material]` of the paper (Gagnon 2011): crushable foam, E 9 GPa, Poisson 0, the M1
 /// (hard) and M2 (crushed) yield curves, zero tension cutoff, full density in each set.
 pub const PAPER_ICE: &str = r#"
