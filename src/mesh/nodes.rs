@@ -25,6 +25,8 @@ pub struct NodeSet {
     pub(crate) mask: [Vec<f64>; 3],
     /// True when some node can move in x or y (otherwise the integrator only touches z).
     pub(crate) any_planar: bool,
+    /// True when some node is `Prescribed`.
+    pub(crate) any_prescribed: bool,
 }
 
 impl NodeSet {
@@ -50,6 +52,7 @@ impl NodeSet {
             prescribed_velocity: vec![[0.0; 3]; n],
             mask: [vec![1.0; n], vec![1.0; n], vec![1.0; n]],
             any_planar: true,
+            any_prescribed: false,
         };
         set.refresh_masks();
         set
@@ -80,6 +83,7 @@ impl NodeSet {
             self.mask[k][i] = *mk;
         }
         self.any_planar = self.any_planar || m[0] > 0.0 || m[1] > 0.0;
+        self.any_prescribed |= c == Constraint::Prescribed;
         self.apply_constraint_to_velocity(i);
     }
 
@@ -96,6 +100,7 @@ impl NodeSet {
     pub fn prescribe(&mut self, i: usize, v: [f64; 3]) {
         self.prescribed_velocity[i] = v;
         self.constraint[i] = Constraint::Prescribed;
+        self.any_prescribed = true;
         for k in 0..3 {
             self.mask[k][i] = 0.0;
         }
@@ -126,6 +131,7 @@ impl NodeSet {
     /// Recomputes the derived masks and the planar flag.
     pub fn refresh_masks(&mut self) {
         self.any_planar = false;
+        self.any_prescribed = self.constraint.contains(&Constraint::Prescribed);
         for i in 0..self.len() {
             let m = self.constraint[i].masks();
             for (k, mk) in m.iter().enumerate() {

@@ -6,9 +6,7 @@ use crate::contact::{
 use crate::geometry::{FacetId, FacetSet, LayerNodes, SetMesh, SurfaceShape};
 use crate::material::{CrushableFoam, Material};
 use crate::mesh::{Constraint, NodeSet};
-use crate::solver::{
-    integrate_nodes, EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams, StepClock,
-};
+use crate::solver::{EnergyAccount, HexBlock, Kinematics, SolverError, SolverParams, StepClock};
 use crate::spall::{SpallRecord, SpallSchedule};
 
 use crate::plate::{CrushingPlate, MindlinPlate, Plate, RigidPlate};
@@ -824,10 +822,7 @@ impl Patch {
         );
         let (facets, plate_step) = rayon::join(
             || -> Result<_, SolverError> {
-                let s =
-                    HexBlock::compute_pair_forces(blocks, nodes, dt_prev, params, time_s, steps)?;
-                let ns = integrate_nodes(nodes, dt, time_s, steps)?;
-                Ok((s, ns))
+                HexBlock::step_pair(blocks, nodes, dt_prev, dt, params, time_s, steps)
             },
             || {
                 plate.set_prescribed_velocity_all(plate_velocity_m_s);
@@ -1344,6 +1339,71 @@ mod tests {
         );
     }
 
+    /// The node integration within the stacked pass gives the node state of the separate
+    /// integration bit for bit (free, fixed and prescribed nodes), its energy sums to
+    /// rounding, and stops on a non-finite velocity at the same node.
+    #[test]
+    fn integrating_within_the_pass_equals_integrating_after_it() {
+        let (p, _) = in_pool(2, || run(Patch::new(&config()).unwrap(), 300));
+        assert!(
+            HexBlock::is_stacked(&p.blocks) && !p.nodes.any_planar,
+            "the pass integrates the nodes"
+        );
+        let params = p.params.element;
+        let dt = p.clock.dt_prev_s;
+        for case in ["free", "prescribed", "non-finite"] {
+            let (mut b1, mut n1) = (p.blocks.clone(), p.nodes.clone());
+            if case == "prescribed" {
+                // A moving node of each set, and a fixed base node of set 0 set moving.
+                let n = p.set_nodes;
+                n1.prescribe(5, [0.0, 0.0, -0.7]);
+                n1.prescribe(n + 5, [0.0, 0.0, 0.3]);
+                n1.prescribe(0, [0.0, 0.0, 0.1]);
+            }
+            n1.clear_forces();
+            if case == "non-finite" {
+                n1.fz[p.set_nodes + 7] = f64::NAN;
+                n1.fz[9] = f64::INFINITY;
+            }
+            let (mut b2, mut n2) = (b1.clone(), n1.clone());
+            let fused = in_pool(2, || {
+                HexBlock::step_pair(&mut b1, &mut n1, dt, 0.9 * dt, &params, 0.0, 1)
+            });
+            let apart = in_pool(2, || {
+                HexBlock::compute_pair_forces(&mut b2, &mut n2, dt, &params, 0.0, 1).and_then(|s| {
+                    crate::solver::integrate_nodes(&mut n2, 0.9 * dt, 0.0, 1).map(|n| (s, n))
+                })
+            });
+            if case == "non-finite" {
+                let (e1, e2) = (fused.unwrap_err(), apart.unwrap_err());
+                assert_eq!(e1.to_string(), e2.to_string(), "the same non-finite node");
+                assert!(e1.to_string().contains(" 9"), "the first bad node: {e1}");
+                continue;
+            }
+            let ((s1, k1), (s2, k2)) = (fused.unwrap(), apart.unwrap());
+            assert_eq!(s1, s2, "{case}: element sums");
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&n1.z), bits(&n2.z), "{case}: positions");
+            assert_eq!(bits(&n1.vz), bits(&n2.vz), "{case}: velocities");
+            assert!(k2.kinetic_j > 0.0, "{case}: the nodes move");
+            assert!(
+                (k1.kinetic_j - k2.kinetic_j).abs() <= 1e-13 * k2.kinetic_j,
+                "{case}: kinetic energy {} J within the pass, {} J after it",
+                k1.kinetic_j,
+                k2.kinetic_j
+            );
+            let w = k2.constraint_work_j;
+            assert!(
+                (k1.constraint_work_j - w).abs() <= 1e-13 * w.abs().max(1e-30),
+                "{case}: constraint work {} J against {w} J",
+                k1.constraint_work_j
+            );
+            if case == "prescribed" {
+                assert!(w != 0.0, "prescribed nodes do work");
+            }
+        }
+    }
+
     #[test]
     fn serial_and_parallel_steps_are_bitwise_identical() {
         let steps = 250;
@@ -1381,8 +1441,17 @@ mod tests {
                 let mut blocks = patch.blocks.clone();
                 let mut nodes = patch.nodes.clone();
                 nodes.clear_forces();
-                let s = HexBlock::pair_forces(&mut blocks, &mut nodes, dt, &params, 0.0, 0, paired)
-                    .unwrap();
+                let s = HexBlock::pair_forces(
+                    &mut blocks,
+                    &mut nodes,
+                    dt,
+                    None,
+                    &params,
+                    0.0,
+                    0,
+                    paired,
+                )
+                .unwrap();
                 out.push((s, nodes.fz, blocks));
             }
             let (a, b) = (&out[0], &out[1]);

@@ -24,12 +24,18 @@
 use rayon::prelude::*;
 
 use super::states::{GroupFields, FIELDS};
-use super::walk::{walk_pair, ForceSink, NodeForces, SetView, StackNodes};
+use super::walk::{walk_pair, ForceSink, SetView, SharedNodes, StackNodes};
 use super::{BlockStep, ElementParams, HexBlock, Kinematics, Partial, SolverError};
 use crate::element::ColumnFootprint;
-use crate::lanes::{Ladder, LadderOp, LadderPrecision, Precision, Real, SimdLevel, MAX_LANES};
+use crate::lanes::{
+    Ladder, LadderOp, LadderPrecision, Lanes, Precision, Real, SimdLevel, MAX_LANES,
+};
 use crate::material::{ColumnLaw, LawLanes};
 use crate::mesh::NodeSet;
+use crate::solver::integrator::{
+    integrate_free_run_z, integrate_free_run_z_lanes, integrate_run_z, LaneSums, NodeConstants,
+    NodeStep, NodeSums,
+};
 
 /// Stacks per tile (the unit of parallel work and of the fixed summation order).
 const TILE: usize = 16;
@@ -46,8 +52,11 @@ type Inverted = Option<(usize, usize, f64)>;
 type PartJob<'a> = (
     usize,
     (
-        ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]),
-        &'a mut [(Partial, Inverted)],
+        (
+            ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]),
+            &'a mut [(Partial, Inverted)],
+        ),
+        &'a mut NodeSums,
     ),
 );
 
@@ -85,6 +94,14 @@ struct Layout {
     /// Per stack: bit `c` set if corner `c`'s column is not shared (its forces are added
     /// directly).
     direct: Vec<u8>,
+    /// Per node column: whether the stacks of one part only touch it (then that part
+    /// integrates its nodes as soon as its stacks are walked; the others are integrated
+    /// after the gather).
+    owned: Vec<bool>,
+    /// The owned columns of each part as runs of consecutive columns `[first, count]`:
+    /// `own_runs[own_start[p]..own_start[p + 1]]`.
+    own_start: Vec<u32>,
+    own_runs: Vec<[u32; 2]>,
 }
 
 /// Per-step buffers of a pair pass.
@@ -93,6 +110,9 @@ struct Scratch {
     /// Forces ON the nodes per `(stack, set, corner, level)`, N.
     forces: Vec<f64>,
     tiles: Vec<(Partial, Inverted)>,
+    /// Node integration sums of each part and of each gather chunk.
+    part_sums: Vec<NodeSums>,
+    gather_sums: Vec<NodeSums>,
 }
 
 impl Stacks {
@@ -176,6 +196,32 @@ impl Stacks {
                     .fold(0u8, |m, c| m | (1 << c))
             })
             .collect();
+        let parts = stacks.div_ceil(PART_TILES * TILE);
+        let owned: Vec<bool> = (0..columns)
+            .map(|col| !shared[col] && count[col + 1] > count[col])
+            .collect();
+        // The owned columns of each part as runs of consecutive columns, in column order
+        // (a counting sort by owner).
+        let owner = |col: usize| part(col_entry[count[col] as usize]);
+        let starts_run = |col: usize| {
+            owned[col] && (col == 0 || !owned[col - 1] || owner(col - 1) != owner(col))
+        };
+        let mut own_start = vec![0u32; parts + 1];
+        for col in (0..columns).filter(|&c| starts_run(c)) {
+            own_start[owner(col) + 1] += 1;
+        }
+        for p in 0..parts {
+            own_start[p + 1] += own_start[p];
+        }
+        let mut at = own_start.clone();
+        let mut own_runs = vec![[0u32; 2]; own_start[parts] as usize];
+        for col in (0..columns).filter(|&c| starts_run(c)) {
+            let len = (col..columns)
+                .take_while(|&c| owned[c] && owner(c) == owner(col))
+                .count();
+            own_runs[at[owner(col)] as usize] = [col as u32, len as u32];
+            at[owner(col)] += 1;
+        }
         Some(Stacks {
             layout: Layout {
                 cells,
@@ -190,10 +236,15 @@ impl Stacks {
                 col_entry,
                 shared,
                 direct,
+                owned,
+                own_start,
+                own_runs,
             },
             scratch: Scratch {
                 forces: vec![0.0; stacks * 8 * padded_to_lanes(levels)],
                 tiles: vec![(Partial::default(), None); stacks.div_ceil(TILE)],
+                part_sums: vec![NodeSums::default(); parts],
+                gather_sums: vec![NodeSums::default(); columns.div_ceil(GATHER_COLUMNS)],
             },
             level: SimdLevel::detect(),
         })
@@ -217,11 +268,101 @@ struct PairView<'a, T: Real> {
     fstride: usize,
     set_nodes: usize,
     sets: [SetView<'a, T>; 2],
-    z: &'a [f64],
-    vz: &'a [f64],
-    /// The node forces (both sets), for the direct corners.
-    fz: NodeForces,
+    /// The node positions, velocities and forces (both sets): read by the walks, written
+    /// on the direct corners and the owned columns.
+    z: SharedNodes,
+    vz: SharedNodes,
+    fz: SharedNodes,
     dt: f64,
+    /// The node integration that follows the forces, if the pass does it.
+    integrate: Option<Integration<'a>>,
+}
+
+/// The integration of the nodes over the next step within a pair pass.
+struct Integration<'a> {
+    /// The step, s.
+    dt: f64,
+    nodes: NodeConstants<'a>,
+    /// Whether some node is `Prescribed` (then the runs take the general node update).
+    any_prescribed: bool,
+}
+
+/// Integrates the nodes of both sets in runs of consecutive node columns `[first, count]`
+/// (columns that no other thread touches now) and puts their sums into `out`.
+struct IntegrateColumns<'v, 'a, T: Real> {
+    view: &'v PairView<'a, T>,
+    int: &'v Integration<'a>,
+    runs: &'v [[u32; 2]],
+    out: &'v mut NodeSums,
+}
+
+impl<T: Real> LadderOp<f64> for IntegrateColumns<'_, '_, T> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<L: Ladder<Scalar = f64>>(self, ladder: L) {
+        let (g, int) = (self.view, self.int);
+        let (levels, n) = (g.levels, g.set_nodes);
+        let mut lanes = LaneSums::default();
+        let mut exact = NodeSums::default();
+        for &[col, count] in self.runs {
+            for set in 0..2 {
+                let (a, len) = (set * n + col as usize * levels, count as usize * levels);
+                // SAFETY: the caller's contract: no other thread touches these columns.
+                let (z, vz, fz) = unsafe { (g.z.run(a, len), g.vz.run(a, len), g.fz.read(a, len)) };
+                if int.any_prescribed {
+                    integrate_run_z(z, vz, fz, &int.nodes, a, int.dt, &mut exact);
+                } else {
+                    let c = &int.nodes;
+                    let (m, mask) = (&c.mass[a..a + len], &c.mask_z[a..a + len]);
+                    // Four sum lanes: the ladder's 4-lane type where it has one.
+                    if <L::Wide as Lanes>::N == 4 {
+                        integrate_free_run_z_lanes::<L::Wide>(
+                            ladder.wide(),
+                            z,
+                            vz,
+                            fz,
+                            m,
+                            mask,
+                            int.dt,
+                            &mut lanes,
+                        );
+                    } else if <L::Half as Lanes>::N == 4 {
+                        integrate_free_run_z_lanes::<L::Half>(
+                            ladder.half(),
+                            z,
+                            vz,
+                            fz,
+                            m,
+                            mask,
+                            int.dt,
+                            &mut lanes,
+                        );
+                    } else {
+                        integrate_free_run_z(z, vz, fz, m, mask, int.dt, &mut lanes);
+                    }
+                }
+            }
+        }
+        if !int.any_prescribed {
+            lanes.fold_into(&mut exact);
+            if lanes.non_finite {
+                // The first node whose velocity is not finite, in run order.
+                'find: for &[col, count] in self.runs {
+                    for set in 0..2 {
+                        let (a, len) = (set * n + col as usize * levels, count as usize * levels);
+                        // SAFETY: as above.
+                        let vz = unsafe { g.vz.read(a, len) };
+                        if let Some(i) = vz.iter().position(|v| !v.is_finite()) {
+                            exact.bad = a + i;
+                            break 'find;
+                        }
+                    }
+                }
+            }
+        }
+        *self.out = exact;
+    }
 }
 
 /// One tile's walk: its first stack, its forces, both sets' states and its sums.
@@ -303,9 +444,12 @@ impl<T: Real> LadderOp<T> for TileWalk<'_, '_, T> {
     }
 }
 
-/// The element pass of both sets (tiles of stacks, in parallel on more than one thread)
-/// and the gather of their forces into `fz`.
-#[allow(clippy::too_many_arguments)]
+/// The element pass of both sets (tiles of stacks, in parallel on more than one thread),
+/// the gather of their forces into the node forces and, if the view says so, the
+/// integration of the nodes: each part integrates its owned node columns as soon as its
+/// stacks are walked, the gather chunks the others after their forces are summed. Returns
+/// the element sums, the first inverted element and the node sums (parts in order, then
+/// gather chunks in order: independent of the number of threads).
 fn pair_pass<T: LadderPrecision>(
     layout: &Layout,
     st: &mut Scratch,
@@ -313,13 +457,12 @@ fn pair_pass<T: LadderPrecision>(
     view: &PairView<'_, T>,
     c0_all: &mut [f64],
     c1_all: &mut [f64],
-    fz: &mut [f64],
-) -> (Partial, Inverted) {
+) -> (Partial, Inverted, NodeSums) {
     let (stride, fstride) = (layout.stride, layout.fstride);
     let (fchunk, schunk) = (TILE * 8 * fstride, TILE * FIELDS * stride);
     // A part's tiles one after the other (its direct node columns are summed in stack
-    // order).
-    let job = |(p, (((f, c0), c1), outs)): PartJob<'_>| {
+    // order), then its owned columns.
+    let job = |(p, ((((f, c0), c1), outs), sums)): PartJob<'_>| {
         let tiles = f
             .chunks_mut(fchunk)
             .zip(c0.chunks_mut(schunk))
@@ -335,6 +478,17 @@ fn pair_pass<T: LadderPrecision>(
             };
             level.run(walk);
         }
+        if let Some(int) = &view.integrate {
+            let runs =
+                &layout.own_runs[layout.own_start[p] as usize..layout.own_start[p + 1] as usize];
+            // Owned columns: only this part's stacks touch them, and they are walked.
+            level.run::<f64, _>(IntegrateColumns {
+                view,
+                int,
+                runs,
+                out: sums,
+            });
+        }
     };
     let (fpart, spart) = (PART_TILES * fchunk, PART_TILES * schunk);
     let parallel = rayon::current_num_threads() > 1;
@@ -344,6 +498,7 @@ fn pair_pass<T: LadderPrecision>(
             .zip(c0_all.par_chunks_mut(spart))
             .zip(c1_all.par_chunks_mut(spart))
             .zip(st.tiles.par_chunks_mut(PART_TILES))
+            .zip(st.part_sums.par_iter_mut())
             .enumerate()
             .for_each(job);
     } else {
@@ -352,6 +507,7 @@ fn pair_pass<T: LadderPrecision>(
             .zip(c0_all.chunks_mut(spart))
             .zip(c1_all.chunks_mut(spart))
             .zip(st.tiles.chunks_mut(PART_TILES))
+            .zip(st.part_sums.iter_mut())
             .enumerate()
             .for_each(job);
     }
@@ -363,26 +519,50 @@ fn pair_pass<T: LadderPrecision>(
             first = *e;
         }
     }
-    gather(layout, &st.forces, fz, parallel);
-    (total, first)
+    gather(
+        layout,
+        level,
+        &st.forces,
+        view,
+        &mut st.gather_sums,
+        parallel,
+    );
+    let mut sums = NodeSums::default();
+    if view.integrate.is_some() {
+        for s in st.part_sums.iter().chain(st.gather_sums.iter()) {
+            sums.add(s);
+        }
+    }
+    (total, first, sums)
 }
 
 /// Adds the stack forces of the shared node columns to the nodes: each node sums the
-/// stacks around its column in the order of the gather lists.
-fn gather(st: &Layout, forces: &[f64], fz: &mut [f64], parallel: bool) {
+/// stacks around its column in the order of the gather lists. Then, if the view
+/// integrates, advances the nodes of every column that no part owns (sums per chunk into
+/// `sums`).
+fn gather<T: Real>(
+    st: &Layout,
+    level: SimdLevel,
+    forces: &[f64],
+    view: &PairView<'_, T>,
+    sums: &mut [NodeSums],
+    parallel: bool,
+) {
     let (levels, n) = (st.levels, st.set_nodes);
-    let (fz0, fz1) = fz.split_at_mut(n);
-    let chunk = GATHER_COLUMNS * levels;
-    let job = |(t, (a, b)): (usize, (&mut [f64], &mut [f64]))| {
-        for lc in 0..a.len() / levels {
-            let col = t * GATHER_COLUMNS + lc;
+    let columns = n / levels;
+    let job = |(t, out): (usize, &mut NodeSums)| {
+        let cols = t * GATHER_COLUMNS..((t + 1) * GATHER_COLUMNS).min(columns);
+        for col in cols.clone() {
             if !st.shared[col] {
                 continue;
             }
-            let (a, b) = (
-                &mut a[lc * levels..(lc + 1) * levels],
-                &mut b[lc * levels..(lc + 1) * levels],
-            );
+            // SAFETY: after the element pass; the gather chunks are disjoint column runs.
+            let (a, b) = unsafe {
+                (
+                    view.fz.run(col * levels, levels),
+                    view.fz.run(n + col * levels, levels),
+                )
+            };
             for &entry in &st.col_entry[st.col_start[col] as usize..st.col_start[col + 1] as usize]
             {
                 let (stack, corner) = (entry as usize / 4, entry as usize % 4);
@@ -394,17 +574,31 @@ fn gather(st: &Layout, forces: &[f64], fz: &mut [f64], parallel: bool) {
                 }
             }
         }
+        if let Some(int) = &view.integrate {
+            // The columns of the chunk that no part owns, as runs of consecutive columns.
+            let mut runs = [[0u32; 2]; GATHER_COLUMNS];
+            let mut k = 0;
+            for col in cols.filter(|&c| !st.owned[c]) {
+                if k > 0 && runs[k - 1][0] + runs[k - 1][1] == col as u32 {
+                    runs[k - 1][1] += 1;
+                } else {
+                    runs[k] = [col as u32, 1];
+                    k += 1;
+                }
+            }
+            // The gather chunks are disjoint column runs, after the element pass.
+            level.run::<f64, _>(IntegrateColumns {
+                view,
+                int,
+                runs: &runs[..k],
+                out,
+            });
+        }
     };
     if parallel {
-        fz0.par_chunks_mut(chunk)
-            .zip(fz1.par_chunks_mut(chunk))
-            .enumerate()
-            .for_each(job);
+        sums.par_iter_mut().enumerate().for_each(job);
     } else {
-        fz0.chunks_mut(chunk)
-            .zip(fz1.chunks_mut(chunk))
-            .enumerate()
-            .for_each(job);
+        sums.iter_mut().enumerate().for_each(job);
     }
 }
 
@@ -458,20 +652,57 @@ impl HexBlock {
         time_s: f64,
         step: u64,
     ) -> Result<BlockStep, SolverError> {
-        Self::pair_forces(blocks, nodes, dt_s, params, time_s, step, true)
+        Self::pair_forces(blocks, nodes, dt_s, None, params, time_s, step, true).map(|r| r.0)
+    }
+
+    /// [`HexBlock::compute_pair_forces`], then [`integrate_nodes`](crate::solver::integrate_nodes)
+    /// over `dt_next_s` (s) with the net forces: the same forces and the same node state
+    /// bit for bit. A stacked pair whose nodes move along z only integrates each node
+    /// column as soon as its forces are complete, in the same pass (while its values are
+    /// still in the cache); the energy sums then go in the pass's fixed order (parts, then
+    /// gather chunks), so they too are independent of the number of threads.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_pair(
+        blocks: &mut [HexBlock; 2],
+        nodes: &mut NodeSet,
+        dt_s: f64,
+        dt_next_s: f64,
+        params: &ElementParams,
+        time_s: f64,
+        step: u64,
+    ) -> Result<(BlockStep, NodeStep), SolverError> {
+        let (s, sums) = Self::pair_forces(
+            blocks,
+            nodes,
+            dt_s,
+            Some(dt_next_s),
+            params,
+            time_s,
+            step,
+            true,
+        )?;
+        let ns = match sums {
+            Some(sums) => sums.finish(time_s, step)?,
+            None => crate::solver::integrate_nodes(nodes, dt_next_s, time_s, step)?,
+        };
+        Ok((s, ns))
     }
 
     /// [`HexBlock::compute_pair_forces`]; `lanes` walks the stacks with the SIMD lanes the
-    /// CPU has, else with plain numbers (the same bits in double precision).
+    /// CPU has, else with plain numbers (the same bits in double precision). With
+    /// `dt_next_s`, a stacked pass over nodes that move along z only also integrates the
+    /// nodes and returns their sums (else `None`: the caller integrates).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn pair_forces(
         blocks: &mut [HexBlock; 2],
         nodes: &mut NodeSet,
         dt_s: f64,
+        dt_next_s: Option<f64>,
         params: &ElementParams,
         time_s: f64,
         step: u64,
         lanes: bool,
-    ) -> Result<BlockStep, SolverError> {
+    ) -> Result<(BlockStep, Option<NodeSums>), SolverError> {
         let stacked = match &blocks[0].stacks {
             Some(st) => {
                 nodes.len() == 2 * st.layout.set_nodes
@@ -483,12 +714,15 @@ impl HexBlock {
         if !stacked {
             let a = blocks[0].compute_forces(nodes, dt_s, params, time_s, step)?;
             let b = blocks[1].compute_forces(nodes, dt_s, params, time_s, step)?;
-            return Ok(BlockStep {
-                internal_j: a.internal_j + b.internal_j,
-                hourglass_j: a.hourglass_j + b.hourglass_j,
-                damping_j: a.damping_j + b.damping_j,
-                stable_dt_s: a.stable_dt_s.min(b.stable_dt_s),
-            });
+            return Ok((
+                BlockStep {
+                    internal_j: a.internal_j + b.internal_j,
+                    hourglass_j: a.hourglass_j + b.hourglass_j,
+                    damping_j: a.damping_j + b.damping_j,
+                    stable_dt_s: a.stable_dt_s.min(b.stable_dt_s),
+                },
+                None,
+            ));
         }
         let mut stacks = blocks[0].stacks.take().expect("checked above");
         let Stacks {
@@ -499,8 +733,29 @@ impl HexBlock {
         let level = if lanes { *level } else { SimdLevel::Scalar };
         let (first, second) = blocks.split_at_mut(1);
         let (b0, b1) = (&mut first[0], &mut second[0]);
-        let (z, vz, fz) = (&nodes.z, &nodes.vz, &mut nodes.fz);
-        let direct_fz = NodeForces::new(fz);
+        let integrate = dt_next_s.filter(|_| !nodes.any_planar);
+        let any_prescribed = nodes.any_prescribed;
+        let NodeSet {
+            z,
+            vz,
+            fz,
+            mass,
+            constraint,
+            prescribed_velocity,
+            mask,
+            ..
+        } = nodes;
+        let node_constants = NodeConstants {
+            mass,
+            mask_z: &mask[2],
+            constraint,
+            prescribed_velocity,
+        };
+        let (z, vz, fz) = (
+            SharedNodes::new(z),
+            SharedNodes::new(vz),
+            SharedNodes::new(fz),
+        );
         let (c0, c1) = (b0.cstate.data_mut(), b1.cstate.data_mut());
         macro_rules! pass {
             ($t:ty, $footprint:expr) => {{
@@ -529,13 +784,18 @@ impl HexBlock {
                     sets: [set!(b0), set!(b1)],
                     z,
                     vz,
-                    fz: direct_fz,
+                    fz,
                     dt: dt_s,
+                    integrate: integrate.map(|dt| Integration {
+                        dt,
+                        nodes: node_constants,
+                        any_prescribed,
+                    }),
                 };
-                pair_pass(layout, scratch, level, &view, c0, c1, fz)
+                pair_pass(layout, scratch, level, &view, c0, c1)
             }};
         }
-        let (sum, err) = match params.precision {
+        let (sum, err, node_sums) = match params.precision {
             Precision::Double => pass!(f64, &layout.footprint),
             Precision::Single => pass!(f32, &layout.footprint32),
         };
@@ -543,6 +803,6 @@ impl HexBlock {
         if let Some((set, e, vol)) = err {
             return Err(blocks[set].inverted(e, vol, time_s, step));
         }
-        Ok(sum.block_step())
+        Ok((sum.block_step(), integrate.map(|_| node_sums)))
     }
 }

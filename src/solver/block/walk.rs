@@ -33,9 +33,9 @@ pub(super) struct SetView<'a, T: Real> {
 }
 
 /// The nodes of a stack in one set.
-pub(super) struct StackNodes<'a> {
-    pub z: &'a [f64],
-    pub vz: &'a [f64],
+pub(super) struct StackNodes {
+    pub z: SharedNodes,
+    pub vz: SharedNodes,
     /// Node of level 0 of each corner column (set offset included).
     pub first: [usize; 4],
 }
@@ -50,41 +50,55 @@ pub(super) type Inversion = Option<(usize, f64)>;
 pub(super) struct ForceSink<'a> {
     pub scratch: &'a mut [f64],
     pub direct: u8,
-    pub nodes: NodeForces,
+    pub nodes: SharedNodes,
 }
 
-/// The node force array of a pass, shared by the parts that write disjoint node columns
-/// of it.
+/// A node array (positions, velocities or forces) shared by the parts of a pass: each part
+/// reads and writes the node columns of its own stacks only, and writes only the columns
+/// that no other part touches (see `stack.rs`).
 #[derive(Clone, Copy)]
-pub(super) struct NodeForces {
+pub(super) struct SharedNodes {
     ptr: *mut f64,
     len: usize,
 }
 
-// SAFETY: a `NodeForces` is only written through `NodeForces::run`, whose callers write
-// node columns that no other thread touches during the pass (see `stack.rs`).
-unsafe impl Send for NodeForces {}
-unsafe impl Sync for NodeForces {}
+// SAFETY: a `SharedNodes` is only used through `SharedNodes::run` and `SharedNodes::read`,
+// whose callers keep to the contract above.
+unsafe impl Send for SharedNodes {}
+unsafe impl Sync for SharedNodes {}
 
-impl NodeForces {
+impl SharedNodes {
     pub(super) fn new(f: &mut [f64]) -> Self {
-        NodeForces {
+        SharedNodes {
             ptr: f.as_mut_ptr(),
             len: f.len(),
         }
     }
 
-    /// The `n` forces from node `at`, N.
+    /// The `n` values from node `at`, to write.
     ///
     /// # Safety
-    /// No other live reference to these nodes' forces may exist while the slice is used
+    /// No other live reference to these nodes' values may exist while the slice is used
     /// (the pass gives each private node column to one part only).
     #[inline(always)]
     #[allow(clippy::mut_from_ref)]
-    unsafe fn run(&self, at: usize, n: usize) -> &mut [f64] {
-        assert!(at + n <= self.len, "node forces out of range");
+    pub(super) unsafe fn run(&self, at: usize, n: usize) -> &mut [f64] {
+        assert!(at + n <= self.len, "node values out of range");
         // SAFETY: in range (checked above); exclusivity is the caller's contract.
         unsafe { std::slice::from_raw_parts_mut(self.ptr.add(at), n) }
+    }
+
+    /// The `n` values from node `at`, to read.
+    ///
+    /// # Safety
+    /// No thread may write these nodes while the slice is used (a part reads the columns
+    /// of its own stacks, which only it writes, or shared columns, which nobody writes
+    /// during the pass).
+    #[inline(always)]
+    pub(super) unsafe fn read(&self, at: usize, n: usize) -> &[f64] {
+        assert!(at + n <= self.len, "node values out of range");
+        // SAFETY: in range (checked above); no writer is the caller's contract.
+        unsafe { std::slice::from_raw_parts(self.ptr.add(at), n) }
     }
 }
 
@@ -104,7 +118,7 @@ pub(super) fn walk_stack<L: Ladder>(
     set: &SetView<'_, L::Scalar>,
     j0: usize,
     st: &mut GroupFields<'_>,
-    nodes: &StackNodes<'_>,
+    nodes: &StackNodes,
     dt: f64,
     sink: &mut ForceSink<'_>,
     acc: &mut Partial,
@@ -141,7 +155,7 @@ pub(super) fn walk_stack<L: Ladder>(
 
 /// The top force of the last element onto the top node level of the stack, N.
 #[inline(always)]
-fn finish(cells: usize, nodes: &StackNodes<'_>, sink: &mut ForceSink<'_>, carry: &[f64; 4]) {
+fn finish(cells: usize, nodes: &StackNodes, sink: &mut ForceSink<'_>, carry: &[f64; 4]) {
     let fstride = sink.scratch.len() / 4;
     for c in 0..4 {
         if sink.direct & (1 << c) != 0 {
@@ -168,7 +182,7 @@ pub(super) fn walk_pair<L: Ladder>(
     pairs: bool,
     j0: usize,
     st: &mut [GroupFields<'_>; 2],
-    nodes: [&StackNodes<'_>; 2],
+    nodes: [&StackNodes; 2],
     dt: f64,
     sinks: &mut [ForceSink<'_>; 2],
     acc: &mut [Partial; 2],
@@ -238,13 +252,14 @@ fn pair_chunk<V: Lanes>(
     sets: [&SetView<'_, V::Scalar>; 2],
     j0: usize,
     st: &mut [GroupFields<'_>; 2],
-    nodes: [&StackNodes<'_>; 2],
+    nodes: [&StackNodes; 2],
     dt: f64,
     sinks: &mut [ForceSink<'_>; 2],
     carry: &mut [[f64; 4]; 2],
     acc: &mut [Partial; 2],
 ) -> [Inversion; 2] {
     let (n, h) = (V::N, V::N / 2);
+    let cells = st[0].cells;
     let zero = V::splat(cx, 0.0);
     let [s0, s1] = st;
     let mut inp = ColumnInput {
@@ -263,33 +278,28 @@ fn pair_chunk<V: Lanes>(
     // (Macros, not closures: closures are not inlined into the SIMD context.)
     let mut pad = [[0.0; MAX_LANES + 1]; 4];
     for c in 0..4 {
-        // The node runs of corner `c` in set `i` (a zero-padded copy near the end of the
-        // node arrays).
+        // The node runs of corner `c` in set `i` (a zero-padded copy where a masked chunk
+        // would read past the column).
         macro_rules! runs {
             ($i:expr, $p:expr) => {{
-                let (z, vz) = (nodes[$i].z, nodes[$i].vz);
+                let (z, vz) = (&nodes[$i].z, &nodes[$i].vz);
                 let b = nodes[$i].first[c] + k;
-                if b + h < z.len().min(vz.len()) {
-                    (b, false)
+                if k + h <= cells {
+                    // SAFETY: levels `k..=k + h` of a column of this stack (see `StackNodes`).
+                    unsafe { (z.read(b, h + 1), vz.read(b, h + 1)) }
                 } else {
-                    pad[$p][..=m].copy_from_slice(&z[b..=b + m]);
-                    pad[$p + 1][..=m].copy_from_slice(&vz[b..=b + m]);
-                    (0, true)
+                    // SAFETY: as above, levels `k..=k + m`.
+                    unsafe {
+                        $p[0][..=m].copy_from_slice(z.read(b, m + 1));
+                        $p[1][..=m].copy_from_slice(vz.read(b, m + 1));
+                    }
+                    (&$p[0][..], &$p[1][..])
                 }
             }};
         }
-        let (b0, q0) = runs!(0, 0);
-        let (b1, q1) = runs!(1, 2);
-        let (z0, v0): (&[f64], &[f64]) = if q0 {
-            (&pad[0], &pad[1])
-        } else {
-            (&nodes[0].z[b0..], &nodes[0].vz[b0..])
-        };
-        let (z1, v1): (&[f64], &[f64]) = if q1 {
-            (&pad[2], &pad[3])
-        } else {
-            (&nodes[1].z[b1..], &nodes[1].vz[b1..])
-        };
+        let (pad0, pad1) = pad.split_at_mut(2);
+        let (z0, v0) = runs!(0, pad0);
+        let (z1, v1) = runs!(1, pad1);
         inp.dz[c] = V::load_diff2(cx, &z0[1..], z0, &z1[1..], z1);
         inp.zs[c] = V::load_sum2(cx, &z0[1..], z0, &z1[1..], z1);
         inp.dv[c] = V::load_diff2(cx, &v0[1..], v0, &v1[1..], v1);
@@ -390,7 +400,7 @@ fn whole_chunks<V: Lanes>(
     set: &SetView<'_, V::Scalar>,
     j0: usize,
     st: &mut GroupFields<'_>,
-    nodes: &StackNodes<'_>,
+    nodes: &StackNodes,
     dt: f64,
     sink: &mut ForceSink<'_>,
     carry: &mut [f64; 4],
@@ -417,7 +427,7 @@ fn chunk<V: Lanes>(
     set: &SetView<'_, V::Scalar>,
     j0: usize,
     st: &mut GroupFields<'_>,
-    nodes: &StackNodes<'_>,
+    nodes: &StackNodes,
     dt: f64,
     sink: &mut ForceSink<'_>,
     carry: &mut [f64; 4],
@@ -426,7 +436,6 @@ fn chunk<V: Lanes>(
     let n = V::N;
     let fstride = sink.scratch.len() / 4;
     let zero = V::splat(cx, 0.0);
-    let (z, vz) = (nodes.z, nodes.vz);
     let mut inp = ColumnInput {
         dz: [zero; 4],
         zs: [zero; 4],
@@ -440,7 +449,7 @@ fn chunk<V: Lanes>(
         inv_v0: V::load_s(cx, &set.inv_v0[j0 + k..]),
         damper: V::load_s(cx, &set.damper[j0 + k..]),
     };
-    // The node runs of a corner column; near the end of the node arrays a masked chunk
+    // The node runs of a corner column; a masked chunk that would read past the column
     // reads a zero-padded copy.
     for c in 0..4 {
         let b = nodes.first[c] + k;
@@ -454,12 +463,16 @@ fn chunk<V: Lanes>(
                 inp.vs[c] = V::load_sum(cx, &vr[1..], vr);
             }};
         }
-        if b + n < z.len().min(vz.len()) {
-            corner!(&z[b..], &vz[b..]);
+        if k + n <= st.cells {
+            // SAFETY: levels `k..=k + n` of a column of this stack (see `StackNodes`).
+            unsafe { corner!(nodes.z.read(b, n + 1), nodes.vz.read(b, n + 1)) };
         } else {
             let mut pad = [[0.0; MAX_LANES + 1]; 2];
-            pad[0][..=m].copy_from_slice(&z[b..=b + m]);
-            pad[1][..=m].copy_from_slice(&vz[b..=b + m]);
+            // SAFETY: as above, levels `k..=k + m`.
+            unsafe {
+                pad[0][..=m].copy_from_slice(nodes.z.read(b, m + 1));
+                pad[1][..=m].copy_from_slice(nodes.vz.read(b, m + 1));
+            }
             corner!(&pad[0], &pad[1]);
         }
     }
