@@ -1402,6 +1402,21 @@ mod tests {
                 assert!(w != 0.0, "prescribed nodes do work");
             }
         }
+        // Every SIMD level: the same node state and the same energy sums, bit for bit.
+        let mut first = None;
+        for level in crate::lanes::SimdLevel::detect().and_lower() {
+            let (mut b, mut n) = (p.blocks.clone(), p.nodes.clone());
+            HexBlock::use_simd(&mut b, level);
+            n.clear_forces();
+            let (_, k) = in_pool(2, || {
+                HexBlock::step_pair(&mut b, &mut n, dt, dt, &params, 0.0, 1).unwrap()
+            });
+            let got = (k.kinetic_j.to_bits(), k.constraint_work_j.to_bits(), n.vz);
+            match &first {
+                None => first = Some(got),
+                Some(want) => assert!(&got == want, "{}: not the same bits", level.name()),
+            }
+        }
     }
 
     #[test]
