@@ -174,11 +174,16 @@ pub struct ColumnFootprint<T: Real = f64> {
     pub area_sq: T,
     /// Footprint edge lengths c -> c+1, m.
     pub edge_m: [T; 4],
-    /// For the hourglass bound of the stable step: `sqrt(max(4, sum_c hc_c^2))`
-    /// (dimensionless), the norm of the shape vectors' footprint part, and
-    /// `sqrt(sum_c a_c^2)` (m2), that of the direction `dV/dz` their height part follows.
-    pub hg_shape: T,
-    pub a_norm_m2: T,
+    /// For the hourglass bound of the stable step: `max(4, sum_c hc_c^2)` (dimensionless),
+    /// the largest squared row norm of the shape vectors' footprint part; `sum_c a_c^2`
+    /// (m4), the squared norm of the direction `dV/dz` their height part follows; and the
+    /// footprint part applied to that direction, `beta = (-P0 . a, -P1 . a, P2 . a)` (m2,
+    /// the modes 0, 1 and 3; the symmetric mode 2 acts on the velocity sums and gives 0),
+    /// with `|beta|^2` (m4).
+    pub hg_shape_sq: T,
+    pub a_sq_m4: T,
+    pub hg_beta_m2: [T; 3],
+    pub hg_beta_sq_m4: T,
 }
 
 impl ColumnFootprint {
@@ -187,6 +192,12 @@ impl ColumnFootprint {
         a.copy_from_slice(&c.bz[4..]);
         let (hx, hy) = (c.hx[2], c.hy[2]);
         let hc: [f64; 4] = std::array::from_fn(|k| P2[k] - 0.5 * (c.gx[k] * hx + c.gy[k] * hy));
+        let pattern = |p: [f64; 4]| (0..4).map(|k| p[k] * a[k]).sum::<f64>();
+        let beta = [
+            -pattern([1.0, 1.0, -1.0, -1.0]),
+            -pattern([1.0, -1.0, -1.0, 1.0]),
+            pattern(P2),
+        ];
         ColumnFootprint {
             a,
             gx: c.gx,
@@ -198,14 +209,17 @@ impl ColumnFootprint {
             hc,
             area_sq: c.footprint_area_m2 * c.footprint_area_m2,
             edge_m: c.edge_m,
-            hg_shape: hc.iter().map(|h| h * h).sum::<f64>().max(4.0).sqrt(),
-            a_norm_m2: a.iter().map(|x| x * x).sum::<f64>().sqrt(),
+            hg_shape_sq: hc.iter().map(|h| h * h).sum::<f64>().max(4.0),
+            a_sq_m4: a.iter().map(|x| x * x).sum::<f64>(),
+            hg_beta_m2: beta,
+            hg_beta_sq_m4: beta.iter().map(|b| b * b).sum::<f64>(),
         }
     }
 
     /// The same constants rounded to the precision `T` (each the rounded `f64` value).
     pub fn cast<T: Real>(&self) -> ColumnFootprint<T> {
         let v = |x: [f64; 4]| x.map(T::of);
+        let v3 = |x: [f64; 3]| x.map(T::of);
         ColumnFootprint {
             a: v(self.a),
             gx: v(self.gx),
@@ -217,8 +231,10 @@ impl ColumnFootprint {
             hc: v(self.hc),
             area_sq: T::of(self.area_sq),
             edge_m: v(self.edge_m),
-            hg_shape: T::of(self.hg_shape),
-            a_norm_m2: T::of(self.a_norm_m2),
+            hg_shape_sq: T::of(self.hg_shape_sq),
+            a_sq_m4: T::of(self.a_sq_m4),
+            hg_beta_m2: v3(self.hg_beta_m2),
+            hg_beta_sq_m4: T::of(self.hg_beta_sq_m4),
         }
     }
 }
@@ -472,14 +488,23 @@ pub fn column_element<V: Lanes>(
     // stable while `lambda dt <= 2`, `lambda` the largest eigenvalue of the damping over the
     // lumped masses `rho V0 / 8`: `lambda = 2 c_h ||R||^2 / m` with the rows `R` of the
     // modal rates over (vs, dv) (q_a = R_a . (vs, dv), |v|^2 = (|vs|^2 + |dv|^2) / 2).
-    // `R = R_p + R_z`: the footprint part (`-P_a` on dv for the three antisymmetric modes,
-    // `hc` on vs for the symmetric one, orthogonal, ||R_p|| = hg_shape) plus a rank-one part
-    // along `a` on dv (`t_a = P_a . dz / V` and `w / V`), so `||R|| <= hg_shape + |a|
-    // sqrt(sum t^2 + (w/V)^2)`, exact for an undistorted element and for a thin warped one.
+    // `R = R_p + t a'^T`: the footprint part (`-P_a` on dv for the three antisymmetric
+    // modes, `hc` on vs for the symmetric one: orthogonal rows, so `R_p R_p^T` is the
+    // diagonal `D` of squared row norms) plus a rank-one part along `a' = (0, a)` with the
+    // height twists `t = (P0 . dz, P1 . dz, w, -P2 . dz) / V`. Then
+    // `R R^T = D + beta t^T + t beta^T + |a|^2 t t^T` (`beta = R_p a'`), whose largest
+    // eigenvalue is at most `max D` plus the largest eigenvalue of the rank-two rest
+    // (Weyl): `T / 2 + sqrt(T^2 / 4 + |beta|^2 |t|^2 - (beta . t)^2)` with
+    // `T = 2 beta . t + |a|^2 |t|^2`. Exact for an undistorted element (t = 0) and for a
+    // thin warped one (large t), and never above `(max sqrt(D) + |a| |t|)^2`.
     let w = hx * sx + hy * sy - two * p2zm;
-    let warp = ((p0dz * p0dz + p1dz * p1dz) + (p2dz * p2dz + w * w)).sqrt() * inv_v;
-    let norm = c!(fp.hg_shape) + c!(fp.a_norm_m2) * warp;
-    let inv_dt_h = c_h * m!(eight_over_rho) * inp.inv_v0 * norm * norm;
+    let tau_sq = ((p0dz * p0dz + p1dz * p1dz) + (p2dz * p2dz + w * w)) * (inv_v * inv_v);
+    let beta = &fp.hg_beta_m2;
+    let bt = (c!(beta[0]) * p0dz + c!(beta[1]) * p1dz - c!(beta[2]) * p2dz) * inv_v;
+    let t = two * bt + c!(fp.a_sq_m4) * tau_sq;
+    let cross = (s!(0.25) * t * t + (c!(fp.hg_beta_sq_m4) * tau_sq - bt * bt)).max(zero);
+    let norm_sq = c!(fp.hg_shape_sq) + (s!(0.5) * t + cross.sqrt());
+    let inv_dt_h = c_h * m!(eight_over_rho) * inp.inv_v0 * norm_sq;
     let inv_dt = inv_dt.max(inv_dt_h);
     ColumnOutput {
         volume: vol,
@@ -777,7 +802,8 @@ mod tests {
     /// does not bind (the step is the element's wave-speed step); on a column straddling a
     /// pyramid ridge crushed thin (its mid-surface twisted, `|gamma|` growing like the twist
     /// over the height) it binds, the wave-speed step alone being unstable, and the bound
-    /// is within a factor 2 of the exact rate. Warped columns that are not thin (a twisted
+    /// is within 0.5 % of the exact rate (the triangle-inequality bound it replaced gave
+    /// `lambda dt` = 1.884 and 1.952 on the two thinnest columns here, this one 2.000). Warped columns that are not thin (a twisted
     /// or sloped bottom under a flat top) stay stable either way.
     #[test]
     fn stable_step_bounds_the_hourglass_damper() {
@@ -860,10 +886,11 @@ mod tests {
             let wave_dt = critical_step_at_volume(length, c, xi, vol * inv_v0);
             if binds == Some(true) {
                 assert!(
-                    lambda * dt >= 1.0 && lambda * wave_dt > 2.0,
-                    "{name}: the hourglass bound binds: lambda dt = {:.3} (expected 1 to 2, \
-                     exact within a factor 2), lambda times the wave-speed step {wave_dt:.4e} \
-                     s = {:.3} (expected > 2: unstable without the bound)",
+                    lambda * dt >= 1.99 && lambda * wave_dt > 2.0,
+                    "{name}: the hourglass bound binds: lambda dt = {:.4} (expected 1.99 to 2: \
+                     the bound within 0.5 % of the exact rate on a thin warped column), lambda \
+                     times the wave-speed step {wave_dt:.4e} s = {:.3} (expected > 2: unstable \
+                     without the bound)",
                     lambda * dt,
                     lambda * wave_dt
                 );
