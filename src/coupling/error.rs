@@ -17,7 +17,7 @@ pub enum CouplingError {
     /// The rigid-body time step is not a positive finite number.
     #[error("invalid time step {0} s: give a finite dt_s > 0 (e.g. the FEM step)")]
     InvalidTimeStep(f64),
-    /// The patch load handed to [`RigidBodyPair::step`] is not usable.
+    /// The patch load handed to [`RigidBodyPair::step`](super::RigidBodyPair::step) is not usable.
     #[error("invalid patch load: {0}")]
     InvalidLoad(String),
     /// An estimator or fit parameter is out of range.
