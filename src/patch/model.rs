@@ -1351,7 +1351,7 @@ mod tests {
         );
         let params = p.params.element;
         let dt = p.clock.dt_prev_s;
-        for case in ["free", "prescribed", "non-finite"] {
+        for case in ["free", "prescribed", "non-finite", "non-finite, prescribed"] {
             let (mut b1, mut n1) = (p.blocks.clone(), p.nodes.clone());
             if case == "prescribed" {
                 // A moving node of each set, and a fixed base node of set 0 set moving.
@@ -1361,9 +1361,15 @@ mod tests {
                 n1.prescribe(0, [0.0, 0.0, 0.1]);
             }
             n1.clear_forces();
-            if case == "non-finite" {
+            if case.starts_with("non-finite") {
+                // In the second set near the start and in the first set further on: the
+                // error names the lowest node, wherever the passes meet them.
+                let far = p.set_nodes - 20;
                 n1.fz[p.set_nodes + 7] = f64::NAN;
-                n1.fz[9] = f64::INFINITY;
+                n1.fz[far] = f64::INFINITY;
+                if case == "non-finite, prescribed" {
+                    n1.prescribe(3, [0.0, 0.0, 0.2]);
+                }
             }
             let (mut b2, mut n2) = (b1.clone(), n1.clone());
             let fused = in_pool(2, || {
@@ -1374,10 +1380,18 @@ mod tests {
                     crate::solver::integrate_nodes(&mut n2, 0.9 * dt, 0.0, 1).map(|n| (s, n))
                 })
             });
-            if case == "non-finite" {
+            if case.starts_with("non-finite") {
                 let (e1, e2) = (fused.unwrap_err(), apart.unwrap_err());
-                assert_eq!(e1.to_string(), e2.to_string(), "the same non-finite node");
-                assert!(e1.to_string().contains(" 9"), "the first bad node: {e1}");
+                assert_eq!(
+                    e1.to_string(),
+                    e2.to_string(),
+                    "{case}: the same non-finite node"
+                );
+                let far = (p.set_nodes - 20).to_string();
+                assert!(
+                    e1.to_string().contains(&far),
+                    "{case}: the lowest bad node {far}: {e1}"
+                );
                 continue;
             }
             let ((s1, k1), (s2, k2)) = (fused.unwrap(), apart.unwrap());

@@ -82,7 +82,7 @@ pub(crate) fn advance(x: &mut f64, v: &mut f64, n: &NodeIn, dt: f64) -> (f64, f6
 }
 
 /// Partial sums of the integration of some nodes: kinetic energy and constraint work (J),
-/// and the first node whose velocity is not finite (`usize::MAX`: none).
+/// and the lowest node whose velocity is not finite (`usize::MAX`: none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct NodeSums {
     pub kinetic_j: f64,
@@ -163,8 +163,9 @@ pub(crate) fn integrate_run_z(
         let (k, w) = advance(&mut z[l], &mut vz[l], &node, dt);
         ke += k;
         work += w;
-        if !vz[l].is_finite() && sums.bad == usize::MAX {
-            sums.bad = i;
+        if !vz[l].is_finite() {
+            // The lowest such node (runs may come in any order).
+            sums.bad = sums.bad.min(i);
         }
     }
     sums.kinetic_j += ke;

@@ -347,15 +347,14 @@ impl<T: Real> LadderOp<f64> for IntegrateColumns<'_, '_, T> {
         if !int.any_prescribed {
             lanes.fold_into(&mut exact);
             if lanes.non_finite {
-                // The first node whose velocity is not finite, in run order.
-                'find: for &[col, count] in self.runs {
+                // The lowest node whose velocity is not finite.
+                for &[col, count] in self.runs {
                     for set in 0..2 {
                         let (a, len) = (set * n + col as usize * levels, count as usize * levels);
                         // SAFETY: as above.
                         let vz = unsafe { g.vz.read(a, len) };
                         if let Some(i) = vz.iter().position(|v| !v.is_finite()) {
-                            exact.bad = a + i;
-                            break 'find;
+                            exact.bad = exact.bad.min(a + i);
                         }
                     }
                 }
