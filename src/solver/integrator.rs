@@ -20,24 +20,6 @@ const CHUNK: usize = 4096;
 /// Most chunks (their partial sums live on the stack).
 const MAX_CHUNKS: usize = 256;
 
-/// Partial sums of a chunk: kinetic energy, constraint work and the first non-finite node.
-#[derive(Debug, Clone, Copy)]
-struct Part {
-    ke: f64,
-    work: f64,
-    bad: usize,
-}
-
-impl Default for Part {
-    fn default() -> Self {
-        Part {
-            ke: 0.0,
-            work: 0.0,
-            bad: usize::MAX,
-        }
-    }
-}
-
 /// What the integration of one node component reads besides its position and velocity.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct NodeIn {
@@ -299,7 +281,7 @@ pub(crate) fn integrate_free_run_z_lanes<V: Lanes<Scalar = f64>>(
 }
 
 /// One chunk of the node loop: its index, positions, velocities and partial sums.
-type ChunkJob<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut Part));
+type ChunkJob<'a> = (usize, ((&'a mut [f64], &'a mut [f64]), &'a mut NodeSums));
 
 /// Advances the nodes one step with the net forces in `nodes.f*`:
 /// `v(n+1/2) = v(n-1/2) + f/m dt` on the free components, the prescribed velocity on
@@ -318,14 +300,13 @@ pub fn integrate_nodes(
     step: u64,
 ) -> Result<NodeStep, SolverError> {
     use rayon::prelude::*;
-    let mut out = NodeStep::default();
+    let mut out = NodeSums::default();
     let n = nodes.len();
     let chunk = CHUNK.max(n.div_ceil(MAX_CHUNKS));
     let chunks = n.div_ceil(chunk);
     let parallel = chunks > 1 && rayon::current_num_threads() > 1;
     let comps: &[usize] = if nodes.any_planar { &[0, 1, 2] } else { &[2] };
-    let mut bad = usize::MAX;
-    let mut parts = [Part::default(); MAX_CHUNKS];
+    let mut parts = [NodeSums::default(); MAX_CHUNKS];
     for &k in comps {
         let (pos, vel, force) = match k {
             0 => (&mut nodes.x, &mut nodes.vx, &nodes.fx),
@@ -337,7 +318,7 @@ pub fn integrate_nodes(
         let presc = &nodes.prescribed_velocity;
         let cons = &nodes.constraint;
         let job = |(c, ((pos, vel), part)): ChunkJob<'_>| {
-            let mut p = Part::default();
+            let mut p = NodeSums::default();
             let first = c * chunk;
             for (l, (x, v)) in pos.iter_mut().zip(vel.iter_mut()).enumerate() {
                 let i = first + l;
@@ -349,8 +330,8 @@ pub fn integrate_nodes(
                     velocity: presc[i][k],
                 };
                 let (ke, work) = advance(x, v, &n, dt);
-                p.ke += ke;
-                p.work += work;
+                p.kinetic_j += ke;
+                p.constraint_work_j += work;
                 if !v.is_finite() && p.bad == usize::MAX {
                     p.bad = i;
                 }
@@ -371,22 +352,12 @@ pub fn integrate_nodes(
                 .enumerate()
                 .for_each(job);
         }
-        let (mut ke, mut work) = (0.0, 0.0);
+        // The chunks in order, then the component after the ones before.
+        let mut comp = NodeSums::default();
         for p in parts.iter() {
-            ke += p.ke;
-            work += p.work;
-            bad = bad.min(p.bad);
+            comp.add(p);
         }
-        out.kinetic_j += ke;
-        out.constraint_work_j += work;
+        out.add(&comp);
     }
-    if bad != usize::MAX {
-        return Err(SolverError::NonFinite {
-            what: "velocity",
-            node: bad,
-            time_s,
-            step,
-        });
-    }
-    Ok(out)
+    out.finish(time_s, step)
 }
