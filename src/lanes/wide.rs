@@ -68,16 +68,6 @@ const IOTA32: [f32; MAX_LANES] = [
     0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0,
 ];
 
-/// The `N` lanes `a` (lower half) and `b` (upper half) as an array.
-#[inline(always)]
-fn halves<E: Copy + Default>(n: usize, a: E, b: E) -> [E; MAX_LANES] {
-    let mut v = [E::default(); MAX_LANES];
-    for (i, x) in v.iter_mut().enumerate().take(n) {
-        *x = if i < n / 2 { a } else { b };
-    }
-    v
-}
-
 macro_rules! ops {
     ($t:ident, $add:ident, $sub:ident, $mul:ident, $div:ident, $neg:ident, $splat:ident) => {
         impl<S: Simd> Add for $t<S> {
@@ -128,7 +118,7 @@ ops!(F32s, add_f32s, sub_f32s, mul_f32s, div_f32s, sub_f32s, splat_f32s);
 macro_rules! common {
     ($e:ty, $iota:ident, $mask:ident, $lanes:ident, $splat:ident, $sqrt:ident, $max:ident, $rot:ident, $rmax:ident,
      $lt:ident, $gt:ident, $le:ident, $ge:ident, $eq:ident, $sel:ident, $and:ident,
-     $not:ident, $first:ident) => {
+     $not:ident, $first:ident, $vt:ident) => {
         type Ctx = S;
         type Scalar = $e;
         const N: usize = S::$lanes;
@@ -147,11 +137,99 @@ macro_rules! common {
         }
         #[inline(always)]
         fn splat2_s(cx: S, a: $e, b: $e) -> Self {
-            Self(cx, read(&halves(Self::N, a, b)))
+            // A blend of two broadcasts under a constant mask (not lanes written one by one
+            // into memory and read back as a vector, which stalls the load).
+            let lower = cx.$lt(read(&$iota), cx.$splat((Self::N / 2) as $e));
+            Self(cx, cx.$sel(lower, cx.$splat(a), cx.$splat(b)))
         }
         #[inline(always)]
         fn splat2(cx: S, a: f64, b: f64) -> Self {
-            Self(cx, read(&halves(Self::N, a as $e, b as $e)))
+            Self::splat2_s(cx, a as $e, b as $e)
+        }
+        // The two-halves forms lane by lane in registers (the trait's defaults go through
+        // arrays in memory, and a vector load of values just stored one by one stalls).
+        #[inline(always)]
+        fn load2_s(cx: S, a: &[$e], b: &[$e]) -> Self {
+            let h = Self::N / 2;
+            let mut v: S::$vt = bytemuck::Zeroable::zeroed();
+            let x = lanes_of_mut::<_, $e>(&mut v);
+            x[..h].copy_from_slice(&a[..h]);
+            x[h..2 * h].copy_from_slice(&b[..h]);
+            Self(cx, v)
+        }
+        #[inline(always)]
+        fn load2(cx: S, a: &[f64], b: &[f64]) -> Self {
+            let h = Self::N / 2;
+            let mut v: S::$vt = bytemuck::Zeroable::zeroed();
+            let x = lanes_of_mut::<_, $e>(&mut v);
+            for (x, p) in x[..h].iter_mut().zip(&a[..h]) {
+                *x = *p as $e;
+            }
+            for (x, p) in x[h..2 * h].iter_mut().zip(&b[..h]) {
+                *x = *p as $e;
+            }
+            Self(cx, v)
+        }
+        #[inline(always)]
+        fn load_diff2(cx: S, a1: &[f64], a0: &[f64], b1: &[f64], b0: &[f64]) -> Self {
+            let h = Self::N / 2;
+            let mut v: S::$vt = bytemuck::Zeroable::zeroed();
+            let x = lanes_of_mut::<_, $e>(&mut v);
+            for ((x, p), q) in x[..h].iter_mut().zip(&a1[..h]).zip(&a0[..h]) {
+                *x = (p - q) as $e;
+            }
+            for ((x, p), q) in x[h..2 * h].iter_mut().zip(&b1[..h]).zip(&b0[..h]) {
+                *x = (p - q) as $e;
+            }
+            Self(cx, v)
+        }
+        #[inline(always)]
+        fn load_sum2(cx: S, a1: &[f64], a0: &[f64], b1: &[f64], b0: &[f64]) -> Self {
+            let h = Self::N / 2;
+            let mut v: S::$vt = bytemuck::Zeroable::zeroed();
+            let x = lanes_of_mut::<_, $e>(&mut v);
+            for ((x, p), q) in x[..h].iter_mut().zip(&a1[..h]).zip(&a0[..h]) {
+                *x = (p + q) as $e;
+            }
+            for ((x, p), q) in x[h..2 * h].iter_mut().zip(&b1[..h]).zip(&b0[..h]) {
+                *x = (p + q) as $e;
+            }
+            Self(cx, v)
+        }
+        #[inline(always)]
+        fn store2(self, a: &mut [f64], b: &mut [f64]) {
+            let h = Self::N / 2;
+            let x = lanes_of::<_, $e>(&self.1);
+            for (d, x) in a[..h].iter_mut().zip(&x[..h]) {
+                *d = *x as f64;
+            }
+            for (d, x) in b[..h].iter_mut().zip(&x[h..2 * h]) {
+                *d = *x as f64;
+            }
+        }
+        #[inline(always)]
+        fn add_to_first2(self, a: &mut [f64], b: &mut [f64], m: usize) {
+            let h = Self::N / 2;
+            let x = lanes_of::<_, $e>(&self.1);
+            if m == h {
+                for (d, x) in a[..h].iter_mut().zip(&x[..h]) {
+                    *d += *x as f64;
+                }
+                for (d, x) in b[..h].iter_mut().zip(&x[h..2 * h]) {
+                    *d += *x as f64;
+                }
+            } else {
+                for i in 0..m {
+                    a[i] += x[i] as f64;
+                    b[i] += x[h + i] as f64;
+                }
+            }
+        }
+        #[inline(always)]
+        fn sum_range_into(self, acc: &mut f64, lo: usize, hi: usize) {
+            for x in &lanes_of::<_, $e>(&self.1)[lo..hi] {
+                *acc += *x as f64;
+            }
         }
         #[inline(always)]
         fn lane(self, i: usize) -> f64 {
@@ -245,7 +323,8 @@ impl<S: Simd> Lanes for F64s<S> {
         select_f64s,
         and_m64s,
         not_m64s,
-        first_true_m64s
+        first_true_m64s,
+        f64s
     );
 
     #[inline(always)]
@@ -304,7 +383,8 @@ impl<S: Simd> Lanes for F32s<S> {
         select_f32s,
         and_m32s,
         not_m32s,
-        first_true_m32s
+        first_true_m32s,
+        f32s
     );
 
     #[inline(always)]

@@ -275,35 +275,42 @@ fn pair_chunk<V: Lanes>(
         inv_v0: V::load2_s(cx, &sets[0].inv_v0[j0 + k..], &sets[1].inv_v0[j0 + k..]),
         damper: V::load2_s(cx, &sets[0].damper[j0 + k..], &sets[1].damper[j0 + k..]),
     };
-    // (Macros, not closures: closures are not inlined into the SIMD context.)
-    let mut pad = [[0.0; MAX_LANES + 1]; 4];
     for c in 0..4 {
-        // The node runs of corner `c` in set `i` (a zero-padded copy where a masked chunk
-        // would read past the column).
-        macro_rules! runs {
-            ($i:expr, $p:expr) => {{
-                let (z, vz) = (&nodes[$i].z, &nodes[$i].vz);
-                let b = nodes[$i].first[c] + k;
-                if k + h <= cells {
-                    // SAFETY: levels `k..=k + h` of a column of this stack (see `StackNodes`).
-                    unsafe { (z.read(b, h + 1), vz.read(b, h + 1)) }
-                } else {
-                    // SAFETY: as above, levels `k..=k + m`.
-                    unsafe {
-                        $p[0][..=m].copy_from_slice(z.read(b, m + 1));
-                        $p[1][..=m].copy_from_slice(vz.read(b, m + 1));
-                    }
-                    (&$p[0][..], &$p[1][..])
-                }
+        // The node runs of corner `c` in both sets; a masked chunk that would read past
+        // the column reads a zero-padded copy. (Macros, not closures: closures are not
+        // inlined into the SIMD context.)
+        macro_rules! corner {
+            ($z0:expr, $v0:expr, $z1:expr, $v1:expr) => {{
+                let (z0, v0, z1, v1): (&[f64], &[f64], &[f64], &[f64]) = ($z0, $v0, $z1, $v1);
+                inp.dz[c] = V::load_diff2(cx, &z0[1..], z0, &z1[1..], z1);
+                inp.zs[c] = V::load_sum2(cx, &z0[1..], z0, &z1[1..], z1);
+                inp.dv[c] = V::load_diff2(cx, &v0[1..], v0, &v1[1..], v1);
+                inp.vs[c] = V::load_sum2(cx, &v0[1..], v0, &v1[1..], v1);
             }};
         }
-        let (pad0, pad1) = pad.split_at_mut(2);
-        let (z0, v0) = runs!(0, pad0);
-        let (z1, v1) = runs!(1, pad1);
-        inp.dz[c] = V::load_diff2(cx, &z0[1..], z0, &z1[1..], z1);
-        inp.zs[c] = V::load_sum2(cx, &z0[1..], z0, &z1[1..], z1);
-        inp.dv[c] = V::load_diff2(cx, &v0[1..], v0, &v1[1..], v1);
-        inp.vs[c] = V::load_sum2(cx, &v0[1..], v0, &v1[1..], v1);
+        let (b0, b1) = (nodes[0].first[c] + k, nodes[1].first[c] + k);
+        let (n0, n1) = (&nodes[0], &nodes[1]);
+        if k + h <= cells {
+            // SAFETY: levels `k..=k + h` of a column of this stack (see `StackNodes`).
+            unsafe {
+                corner!(
+                    n0.z.read(b0, h + 1),
+                    n0.vz.read(b0, h + 1),
+                    n1.z.read(b1, h + 1),
+                    n1.vz.read(b1, h + 1)
+                )
+            };
+        } else {
+            let mut pad = [[0.0; MAX_LANES + 1]; 4];
+            // SAFETY: as above, levels `k..=k + m`.
+            unsafe {
+                pad[0][..=m].copy_from_slice(n0.z.read(b0, m + 1));
+                pad[1][..=m].copy_from_slice(n0.vz.read(b0, m + 1));
+                pad[2][..=m].copy_from_slice(n1.z.read(b1, m + 1));
+                pad[3][..=m].copy_from_slice(n1.vz.read(b1, m + 1));
+            }
+            corner!(&pad[0], &pad[1], &pad[2], &pad[3]);
+        }
     }
     let live = V::load2_s(cx, &sets[0].live[j0 + k..], &sets[1].live[j0 + k..]);
     let out = column_element(
