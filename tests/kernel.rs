@@ -1,5 +1,6 @@
 //! The column kernel (issue 16): the double-precision path gives bit for bit the series of
-//! the kernel it replaced (the kinetic energy within 1e-12: it is summed in another order), single precision stays within 0.5 % of it, both are the same
+//! the kernel it replaced (the energy sums within 1e-12: they are summed in another order),
+//! single precision stays within 0.5 % of it, both are the same
 //! bits on 1 and 2 threads and on every SIMD instruction set.
 //!
 //! The golden series `tests/data/kernel_golden/run.csv` is the coarse paper run
@@ -89,10 +90,12 @@ fn columns(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     (head, cols)
 }
 
-/// Every column of the trajectory bit for bit. The kinetic energy (and the balance error
-/// made from it) is summed over the nodes in another order since the nodes are integrated
-/// within the element pass (the per-node values are the same bits): within 1e-12 of the
-/// largest kinetic energy of the run, and 1e-12 of balance.
+/// Every column of the trajectory bit for bit. The energy sums go in other orders than in
+/// the golden build (the per-node and per-element values are the same bits): the kinetic
+/// energy over the nodes since the nodes are integrated within the element pass, the
+/// internal, hourglass and damping energies over the elements since they are summed per
+/// level of a tile's stacks. Each within 1e-12 of its largest value in the run, the
+/// balance error made from them within 1e-12.
 #[test]
 fn double_precision_series_equal_the_golden_series_bitwise() {
     let g = golden();
@@ -107,19 +110,27 @@ fn double_precision_series_equal_the_golden_series_bitwise() {
         "double precision: the same series on 1 and 2 threads"
     );
     let col = |name: &str| head.iter().position(|h| h == name).expect(name);
-    let (ke, balance) = (col("kinetic_j"), col("balance_error"));
-    let ke_max = cols[ke].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    assert!(ke_max > 0.0, "the run moves");
+    let largest = |c: usize| cols[c].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let balance = col("balance_error");
+    // The energy sums, with the scale of their differences.
+    let sums: Vec<(usize, f64)> = ["kinetic_j", "internal_j", "hourglass_j", "damping_j"]
+        .iter()
+        .map(|name| (col(name), largest(col(name))))
+        .collect();
+    assert!(
+        sums.iter().all(|&(_, m)| m > 0.0),
+        "the run moves, crushes and damps: largest energies {sums:?}"
+    );
     let (_, got) = columns(&runs()[0]);
     assert_eq!(got[0].len(), cols[0].len(), "the same samples");
     for c in 0..cols.len() {
         for i in 0..cols[c].len() {
             let (want, have) = (cols[c][i], got[c][i]);
-            if c == ke || c == balance {
-                let (err, tol) = if c == ke {
-                    ((have - want).abs() / ke_max, 1e-12)
-                } else {
-                    ((have - want).abs(), 1e-12)
+            let sum = sums.iter().find(|&&(s, _)| s == c);
+            if sum.is_some() || c == balance {
+                let (err, tol) = match sum {
+                    Some(&(_, scale)) => ((have - want).abs() / scale, 1e-12),
+                    None => ((have - want).abs(), 1e-12),
                 };
                 assert!(
                     err <= tol,

@@ -190,15 +190,6 @@ pub trait Lanes:
             b[i] += t[h + i];
         }
     }
-    /// Adds lanes `lo..hi` to `acc` one after the other (in `f64`, lane order).
-    #[inline(always)]
-    fn sum_range_into(self, acc: &mut f64, lo: usize, hi: usize) {
-        let mut t = [0.0; MAX_LANES];
-        self.store(&mut t);
-        for x in &t[lo..hi] {
-            *acc += *x;
-        }
-    }
     /// [`Lanes::shift_in`] by halves: lane 0 is `first0`, lane `N/2` is `first1`.
     #[inline(always)]
     fn shift_in2(self, cx: Self::Ctx, first0: f64, first1: f64) -> Self {
@@ -211,8 +202,6 @@ pub trait Lanes:
     fn last(self) -> f64;
     /// Lane `i` (< `N`).
     fn lane(self, i: usize) -> f64;
-    /// Adds lanes `0..m` to `acc` one after the other (in `f64`, lane order).
-    fn sum_into(self, acc: &mut f64, m: usize);
     /// True for the lanes below `m`.
     fn lanes_below(cx: Self::Ctx, m: usize) -> Self::Mask;
     /// The largest lane (of non-NaN lanes).
@@ -330,12 +319,6 @@ macro_rules! plain {
             #[inline(always)]
             fn lane(self, _i: usize) -> f64 {
                 self as f64
-            }
-            #[inline(always)]
-            fn sum_into(self, acc: &mut f64, m: usize) {
-                if m > 0 {
-                    *acc += self as f64;
-                }
             }
             #[inline(always)]
             fn lanes_below(_: (), m: usize) -> bool {

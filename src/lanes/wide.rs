@@ -226,20 +226,8 @@ macro_rules! common {
             }
         }
         #[inline(always)]
-        fn sum_range_into(self, acc: &mut f64, lo: usize, hi: usize) {
-            for x in &lanes_of::<_, $e>(&self.1)[lo..hi] {
-                *acc += *x as f64;
-            }
-        }
-        #[inline(always)]
         fn lane(self, i: usize) -> f64 {
             lanes_of::<_, $e>(&self.1)[i] as f64
-        }
-        #[inline(always)]
-        fn sum_into(self, acc: &mut f64, m: usize) {
-            for x in &lanes_of::<_, $e>(&self.1)[..m] {
-                *acc += *x as f64;
-            }
         }
         #[inline(always)]
         fn lanes_below(cx: S, m: usize) -> Self::Mask {

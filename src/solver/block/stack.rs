@@ -24,7 +24,7 @@
 use rayon::prelude::*;
 
 use super::states::{GroupFields, FIELDS};
-use super::walk::{walk_pair, ForceSink, SetView, SharedNodes, StackNodes};
+use super::walk::{walk_pair, ForceSink, LevelSums, SetView, SharedNodes, StackNodes};
 use super::{BlockStep, ElementParams, HexBlock, Kinematics, Partial, SolverError};
 use crate::element::ColumnFootprint;
 use crate::lanes::{
@@ -44,6 +44,9 @@ const PART_TILES: usize = 4;
 /// Node columns per chunk of the gather.
 const GATHER_COLUMNS: usize = 64;
 
+/// Rows of a part's level sums: three energies of two sets.
+const LEVEL_ROWS: usize = 6;
+
 /// What went wrong in a tile: the first inverted element `(set, element, volume)`.
 type Inverted = Option<(usize, usize, f64)>;
 
@@ -53,7 +56,10 @@ type PartJob<'a> = (
     usize,
     (
         (
-            ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]),
+            (
+                ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]),
+                &'a mut [f64],
+            ),
             &'a mut [(Partial, Inverted)],
         ),
         &'a mut NodeSums,
@@ -110,6 +116,8 @@ struct Scratch {
     /// Forces ON the nodes per `(stack, set, corner, level)`, N.
     forces: Vec<f64>,
     tiles: Vec<(Partial, Inverted)>,
+    /// Per part, the energies of a tile per set and level (see `TileWalk`), J.
+    level_sums: Vec<f64>,
     /// Node integration sums of each part and of each gather chunk.
     part_sums: Vec<NodeSums>,
     gather_sums: Vec<NodeSums>,
@@ -243,6 +251,7 @@ impl Stacks {
             scratch: Scratch {
                 forces: vec![0.0; stacks * 8 * padded_to_lanes(levels)],
                 tiles: vec![(Partial::default(), None); stacks.div_ceil(TILE)],
+                level_sums: vec![0.0; parts * LEVEL_ROWS * padded_to_lanes(cells)],
                 part_sums: vec![NodeSums::default(); parts],
                 gather_sums: vec![NodeSums::default(); columns.div_ceil(GATHER_COLUMNS)],
             },
@@ -370,14 +379,18 @@ struct TileWalk<'a, 'b, T: Real> {
     s0: usize,
     f: &'b mut [f64],
     states: [&'b mut [f64]; 2],
+    /// `LEVEL_ROWS` rows of `stride` values (overwritten).
+    level_sums: &'b mut [f64],
     out: &'b mut (Partial, Inverted),
 }
 
 impl<T: Real> LadderOp<T> for TileWalk<'_, '_, T> {
     type Output = ();
 
-    /// Stack by stack, set 0 then set 1: the sums added in that order, the first inverted
-    /// element kept.
+    /// Stack by stack, set 0 then set 1, the first inverted element kept. The energies of
+    /// each set are summed per level over the tile's stacks, stack after stack (a lane
+    /// vector adds into the rows of its levels), then over the levels in order: sums
+    /// independent of the lanes' width.
     #[inline(always)]
     fn run<L: Ladder<Scalar = T>>(self, ladder: L) {
         let g = self.view;
@@ -390,6 +403,17 @@ impl<T: Real> LadderOp<T> for TileWalk<'_, '_, T> {
             .zip(c1.chunks_mut(FIELDS * stride));
         let mut acc = Partial::default();
         let mut err = None;
+        self.level_sums.fill(0.0);
+        let (rows0, rows1) = self.level_sums.split_at_mut(LEVEL_ROWS / 2 * stride);
+        let mut rows = [rows0, rows1].map(|r| {
+            let (internal, rest) = r.split_at_mut(stride);
+            let (damping, hourglass) = rest.split_at_mut(stride);
+            LevelSums {
+                internal,
+                damping,
+                hourglass,
+            }
+        });
         // The two sets share the lanes of their remainders (see `walk_pair`) in single
         // precision only: in double precision the shared chunk would give the same bits
         // per element, but that is checked on no machine with the remainders it needs
@@ -430,6 +454,7 @@ impl<T: Real> LadderOp<T> for TileWalk<'_, '_, T> {
                 [&nodes[0], &nodes[1]],
                 g.dt,
                 &mut sinks,
+                &mut rows,
                 &mut parts,
             );
             for (set, (part, e)) in parts.iter().zip(e).enumerate() {
@@ -437,6 +462,13 @@ impl<T: Real> LadderOp<T> for TileWalk<'_, '_, T> {
                 if let (None, Some((k, v))) = (err, e) {
                     err = Some((set, j0 + k, v));
                 }
+            }
+        }
+        for r in &rows {
+            for l in 0..cells {
+                acc.internal_j += r.internal[l];
+                acc.damping_j += r.damping[l];
+                acc.hourglass_j += r.hourglass[l];
             }
         }
         *self.out = (acc, err);
@@ -461,7 +493,7 @@ fn pair_pass<T: LadderPrecision>(
     let (fchunk, schunk) = (TILE * 8 * fstride, TILE * FIELDS * stride);
     // A part's tiles one after the other (its direct node columns are summed in stack
     // order), then its owned columns.
-    let job = |(p, ((((f, c0), c1), outs), sums)): PartJob<'_>| {
+    let job = |(p, (((((f, c0), c1), lv), outs), sums)): PartJob<'_>| {
         let tiles = f
             .chunks_mut(fchunk)
             .zip(c0.chunks_mut(schunk))
@@ -473,6 +505,7 @@ fn pair_pass<T: LadderPrecision>(
                 s0: (p * PART_TILES + lt) * TILE,
                 f,
                 states: [c0, c1],
+                level_sums: &mut *lv,
                 out,
             };
             level.run(walk);
@@ -489,13 +522,18 @@ fn pair_pass<T: LadderPrecision>(
             });
         }
     };
-    let (fpart, spart) = (PART_TILES * fchunk, PART_TILES * schunk);
+    let (fpart, spart, lpart) = (
+        PART_TILES * fchunk,
+        PART_TILES * schunk,
+        LEVEL_ROWS * stride,
+    );
     let parallel = rayon::current_num_threads() > 1;
     if parallel {
         st.forces
             .par_chunks_mut(fpart)
             .zip(c0_all.par_chunks_mut(spart))
             .zip(c1_all.par_chunks_mut(spart))
+            .zip(st.level_sums.par_chunks_mut(lpart))
             .zip(st.tiles.par_chunks_mut(PART_TILES))
             .zip(st.part_sums.par_iter_mut())
             .enumerate()
@@ -505,6 +543,7 @@ fn pair_pass<T: LadderPrecision>(
             .chunks_mut(fpart)
             .zip(c0_all.chunks_mut(spart))
             .zip(c1_all.chunks_mut(spart))
+            .zip(st.level_sums.chunks_mut(lpart))
             .zip(st.tiles.chunks_mut(PART_TILES))
             .zip(st.part_sums.iter_mut())
             .enumerate()

@@ -10,9 +10,10 @@
 //!
 //! The force on a node level is the bottom force of the element above plus the top force
 //! of the element below: the top forces move up one lane ([`Lanes::shift_in`]) with the
-//! last of the previous chunk carried in. Energies are summed element by element in level
-//! order (the order of the element-by-element path), so the sums are the same bits for
-//! any lane split.
+//! last of the previous chunk carried in. A chunk adds its energies as lanes into the rows
+//! of its levels ([`LevelSums`]): each level sums its elements stack after stack, so the
+//! sums are the same bits for any lane split (one vector add per energy and chunk, where
+//! adding the lanes one by one in level order made a chain of scalar additions).
 
 use crate::element::{column_element, ColumnFootprint, ColumnInput, ColumnParams};
 use crate::lanes::{Ladder, Lanes, Real, MAX_LANES};
@@ -38,6 +39,15 @@ pub(super) struct StackNodes {
     pub vz: SharedNodes,
     /// Node of level 0 of each corner column (set offset included).
     pub first: [usize; 4],
+}
+
+/// The energies of one set's elements per level (J), each row a stack's `stride` levels:
+/// a chunk adds its lanes into the rows at its levels (in `f64`), so each level sums its
+/// elements stack after stack whatever the lanes' width.
+pub(super) struct LevelSums<'a> {
+    pub internal: &'a mut [f64],
+    pub damping: &'a mut [f64],
+    pub hourglass: &'a mut [f64],
 }
 
 /// The first inverted element of a walk: `(level, volume in m3)`.
@@ -103,8 +113,8 @@ impl SharedNodes {
 }
 
 /// Walks the elements `j0 + 0..cells` of a stack of one set (`st`: their states) and
-/// puts the forces ON its node levels into `sink` (N); adds the energies and the largest
-/// inverse step to `acc` in level order.
+/// puts the forces ON its node levels into `sink` (N); adds the energies into the level
+/// rows `lv` and the largest inverse step to `acc`.
 ///
 /// Chunks: as many of each lane type of the ladder as fit, widest first; a remainder of
 /// more than half a type's lanes takes one chunk of that type with the lanes beyond the
@@ -121,6 +131,7 @@ pub(super) fn walk_stack<L: Ladder>(
     nodes: &StackNodes,
     dt: f64,
     sink: &mut ForceSink<'_>,
+    lv: &mut LevelSums<'_>,
     acc: &mut Partial,
 ) -> Inversion {
     let cells = st.cells;
@@ -133,12 +144,14 @@ pub(super) fn walk_stack<L: Ladder>(
         ($v:ty, $cx:expr) => {{
             let n = <$v as Lanes>::N;
             let e = whole_chunks::<$v>(
-                $cx, &mut k, cells, fp, set, j0, st, nodes, dt, sink, &mut carry, acc,
+                $cx, &mut k, cells, fp, set, j0, st, nodes, dt, sink, &mut carry, lv, acc,
             );
             err = err.or(e);
             if 2 * (cells - k) > n {
                 let m = cells - k;
-                let e = chunk::<$v>($cx, k, m, fp, set, j0, st, nodes, dt, sink, &mut carry, acc);
+                let e = chunk::<$v>(
+                    $cx, k, m, fp, set, j0, st, nodes, dt, sink, &mut carry, lv, acc,
+                );
                 err = err.or(e);
                 k += m;
             }
@@ -185,6 +198,7 @@ pub(super) fn walk_pair<L: Ladder>(
     nodes: [&StackNodes; 2],
     dt: f64,
     sinks: &mut [ForceSink<'_>; 2],
+    lv: &mut [LevelSums<'_>; 2],
     acc: &mut [Partial; 2],
 ) -> [Inversion; 2] {
     let cells = st[0].cells;
@@ -203,6 +217,7 @@ pub(super) fn walk_pair<L: Ladder>(
                 nodes[i],
                 dt,
                 &mut sinks[i],
+                &mut lv[i],
                 &mut acc[i],
             );
         }
@@ -225,12 +240,13 @@ pub(super) fn walk_pair<L: Ladder>(
             dt,
             &mut sinks[i],
             &mut carry[i],
+            &mut lv[i],
             &mut acc[i],
         );
         debug_assert_eq!(k, full, "whole chunks up to the remainder");
     }
     let e = pair_chunk::<L::Wide>(
-        cx, full, r, fp, sets, j0, st, nodes, dt, sinks, &mut carry, acc,
+        cx, full, r, fp, sets, j0, st, nodes, dt, sinks, &mut carry, lv, acc,
     );
     for i in 0..2 {
         err[i] = err[i].or(e[i]);
@@ -241,7 +257,7 @@ pub(super) fn walk_pair<L: Ladder>(
 
 /// Elements `k..k + m` of both sets of a stack in one chunk (`m <= V::N / 2`): set 0 in
 /// lanes `0..m`, set 1 in lanes `N/2..N/2 + m`, the other lanes masked off. Per element
-/// the operations of [`chunk`], per set the sums in level order.
+/// the operations of [`chunk`], per set the energies into its level rows.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn pair_chunk<V: Lanes>(
@@ -256,6 +272,7 @@ fn pair_chunk<V: Lanes>(
     dt: f64,
     sinks: &mut [ForceSink<'_>; 2],
     carry: &mut [[f64; 4]; 2],
+    lv: &mut [LevelSums<'_>; 2],
     acc: &mut [Partial; 2],
 ) -> [Inversion; 2] {
     let (n, h) = (V::N, V::N / 2);
@@ -357,11 +374,10 @@ fn pair_chunk<V: Lanes>(
     let work = pick!(out.work_j, zero);
     work.add_to_first2(&mut s0.work[k..], &mut s1.work[k..], m);
     let (damping, hourglass) = (pick!(out.damping_j, zero), pick!(out.hourglass_j, zero));
-    for (i, a) in acc.iter_mut().enumerate() {
-        work.sum_range_into(&mut a.internal_j, i * h, i * h + m);
-        damping.sum_range_into(&mut a.damping_j, i * h, i * h + m);
-        hourglass.sum_range_into(&mut a.hourglass_j, i * h, i * h + m);
-    }
+    let [l0, l1] = lv;
+    work.add_to_first2(&mut l0.internal[k..], &mut l1.internal[k..], m);
+    damping.add_to_first2(&mut l0.damping[k..], &mut l1.damping[k..], m);
+    hourglass.add_to_first2(&mut l0.hourglass[k..], &mut l1.hourglass[k..], m);
     // The largest inverse step of the chunk goes to set 0 (the pass takes the largest of
     // all: the same result).
     acc[0].max_inv_dt = acc[0].max_inv_dt.max(pick!(out.inv_dt, zero).reduce_max());
@@ -411,12 +427,13 @@ fn whole_chunks<V: Lanes>(
     dt: f64,
     sink: &mut ForceSink<'_>,
     carry: &mut [f64; 4],
+    lv: &mut LevelSums<'_>,
     acc: &mut Partial,
 ) -> Inversion {
     let n = V::N;
     let mut err = None;
     while cells - *k >= n {
-        let e = chunk::<V>(cx, *k, n, fp, set, j0, st, nodes, dt, sink, carry, acc);
+        let e = chunk::<V>(cx, *k, n, fp, set, j0, st, nodes, dt, sink, carry, lv, acc);
         err = err.or(e);
         *k += n;
     }
@@ -438,6 +455,7 @@ fn chunk<V: Lanes>(
     dt: f64,
     sink: &mut ForceSink<'_>,
     carry: &mut [f64; 4],
+    lv: &mut LevelSums<'_>,
     acc: &mut Partial,
 ) -> Inversion {
     let n = V::N;
@@ -514,9 +532,10 @@ fn chunk<V: Lanes>(
     volume.store(&mut st.volume[k..]);
     let work = keep(out.work_j);
     work.add_to(&mut st.work[k..]);
-    work.sum_into(&mut acc.internal_j, m);
-    keep(out.damping_j).sum_into(&mut acc.damping_j, m);
-    keep(out.hourglass_j).sum_into(&mut acc.hourglass_j, m);
+    // (Lanes past `m` are zero and add into the rows' padding.)
+    work.add_to(&mut lv.internal[k..]);
+    keep(out.damping_j).add_to(&mut lv.damping[k..]);
+    keep(out.hourglass_j).add_to(&mut lv.hourglass[k..]);
     acc.max_inv_dt = acc.max_inv_dt.max(keep(out.inv_dt).reduce_max());
     for c in 0..4 {
         let (fb, ft) = (keep(out.fb[c]), keep(out.ft[c]));
