@@ -144,8 +144,9 @@ impl PlateFacetContact {
         e
     }
 
-    /// Adds the penalty forces to the nodes and the plate.
-    pub fn apply<P: CrushingPlate>(&mut self, nodes: &mut NodeSet, plate: &mut P) -> ContactStep {
+    /// Adds the penalty forces to the nodes (the plate only supplies its surface here:
+    /// [`PlateFacetContact::load_plate`] then puts the same forces on it).
+    pub fn apply<P: CrushingPlate>(&mut self, nodes: &mut NodeSet, plate: &P) -> ContactStep {
         let mut out = ContactStep::default();
         for i in 0..self.node.len() {
             let n = self.node[i] as usize;
@@ -160,13 +161,22 @@ impl PlateFacetContact {
             let f = k * d;
             self.force[i] = f;
             nodes.fz[n] -= f;
-            plate.add_force_at(&self.point[i], f);
             out.force_n += f;
             out.energy_j += 0.5 * k * d * d;
             out.moment_nm[0] += f * nodes.y[n];
             out.moment_nm[1] += f * nodes.x[n];
         }
         out
+    }
+
+    /// Adds the forces of the last [`PlateFacetContact::apply`] to the plate, entry by entry
+    /// (after the plate's `begin_step`).
+    pub fn load_plate<P: CrushingPlate>(&self, plate: &mut P) {
+        for (p, &f) in self.point.iter().zip(&self.force) {
+            if f > 0.0 {
+                plate.add_force_at(p, f);
+            }
+        }
     }
 }
 
@@ -196,7 +206,8 @@ mod tests {
         let mut c = PlateFacetContact::new(&entries);
         nodes.clear_forces();
         plate.begin_step();
-        let s = c.apply(&mut nodes, &mut plate);
+        let s = c.apply(&mut nodes, &plate);
+        c.load_plate(&mut plate);
         // Only node 1 (z = 0.2) is above the plate's lower surface (0.15): 0.05 m deep.
         let expected = 1.0e6 * 0.05;
         assert!(

@@ -56,6 +56,8 @@ pub struct Patch {
     pub plate: Plate,
     /// Energy of the plate at the start (kinetic), J.
     plate_e0_j: f64,
+    /// The plate's internal forces of the coming step (formed beside the contact pass).
+    plate_f_int: Vec<f64>,
     mesh: SetMesh,
     /// Block element `j` is mesh hexahedron `hex_of_elem[j]` (the blocks hold the elements
     /// stack by stack, see [`HexBlock::pair_stacks`]); `elem_of_hex` is the inverse.
@@ -331,6 +333,7 @@ impl Patch {
             blocks,
             plate,
             plate_e0_j: 0.0,
+            plate_f_int: Vec::new(),
             set_nodes: n,
             plan_of,
             plan_area,
@@ -799,12 +802,26 @@ impl Patch {
     pub fn step(&mut self, plate_velocity_m_s: f64) -> Result<PatchStep, SolverError> {
         let clock = self.clock;
         let dt = clock.dt_next_s;
-        self.nodes.clear_forces();
-        self.plate.begin_step();
         // Contact first: it reads the positions of the facet nodes and the plate at the start
-        // of the step. Then the facets and the plate advance independently, side by side.
-        let c = self.contact.apply(&mut self.nodes, &mut self.plate);
-        let ties_j = self.ties.apply(&mut self.nodes);
+        // of the step; beside it the plate forms its internal forces, which read the plate's
+        // displacements only. Then the facets and the plate advance independently, side by
+        // side (the plate with the contact's forces on it, entry by entry): the operations
+        // of the plate's own step, in its order.
+        let (nodes, contact, ties, plate, f_int) = (
+            &mut self.nodes,
+            &mut self.contact,
+            &mut self.ties,
+            &self.plate,
+            &mut self.plate_f_int,
+        );
+        let ((c, ties_j), ()) = rayon::join(
+            || {
+                nodes.clear_forces();
+                let c = contact.apply(nodes, plate);
+                (c, ties.apply(nodes))
+            },
+            || plate.internal_forces_of_step(f_int),
+        );
         if self.rim_contact_s.is_none()
             && self
                 .rim_contacts
@@ -813,7 +830,13 @@ impl Patch {
         {
             self.rim_contact_s = Some(clock.time_s);
         }
-        let (blocks, nodes, plate) = (&mut self.blocks, &mut self.nodes, &mut self.plate);
+        let (blocks, nodes, plate, contact, f_int) = (
+            &mut self.blocks,
+            &mut self.nodes,
+            &mut self.plate,
+            &self.contact,
+            &mut self.plate_f_int,
+        );
         let (dt_prev, params, time_s, steps) = (
             clock.dt_prev_s,
             &self.params.element,
@@ -825,8 +848,10 @@ impl Patch {
                 HexBlock::step_pair(blocks, nodes, dt_prev, dt, params, time_s, steps)
             },
             || {
+                plate.begin_step();
+                contact.load_plate(plate);
                 plate.set_prescribed_velocity_all(plate_velocity_m_s);
-                plate.step(dt)
+                plate.step_with_internal(dt, f_int)
             },
         );
         let (s, ns) = facets?;

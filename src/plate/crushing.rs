@@ -29,6 +29,13 @@ pub trait CrushingPlate {
     fn begin_step(&mut self);
     /// Advances one step of `dt_s` (s).
     fn step(&mut self, dt_s: f64) -> Result<StepInfo, PlateError>;
+    /// The first half of [`CrushingPlate::step`]: the internal forces of the coming step
+    /// from the current displacements into `f` (resized; empty for a rigid plate). It only
+    /// reads the plate, so it can run beside the contact pass.
+    fn internal_forces_of_step(&self, f: &mut Vec<f64>);
+    /// The second half of [`CrushingPlate::step`], with the internal forces `f` of
+    /// [`CrushingPlate::internal_forces_of_step`] (their buffer is swapped with the plate's).
+    fn step_with_internal(&mut self, dt_s: f64, f: &mut Vec<f64>) -> Result<StepInfo, PlateError>;
     /// Sets the driven z-velocity (m/s) for the coming steps.
     fn set_prescribed_velocity_all(&mut self, vz_m_s: f64);
     /// Critical step with safety factor 1 (s); infinite for a rigid plate.
@@ -69,6 +76,12 @@ impl CrushingPlate for MindlinPlate {
     }
     fn step(&mut self, dt_s: f64) -> Result<StepInfo, PlateError> {
         MindlinPlate::step(self, dt_s)
+    }
+    fn internal_forces_of_step(&self, f: &mut Vec<f64>) {
+        MindlinPlate::internal_forces_of_step(self, f)
+    }
+    fn step_with_internal(&mut self, dt_s: f64, f: &mut Vec<f64>) -> Result<StepInfo, PlateError> {
+        MindlinPlate::step_with_internal(self, dt_s, f)
     }
     fn set_prescribed_velocity_all(&mut self, vz_m_s: f64) {
         MindlinPlate::set_prescribed_velocity_all(self, vz_m_s)
@@ -119,6 +132,12 @@ impl CrushingPlate for RigidPlate {
         RigidPlate::begin_step(self)
     }
     fn step(&mut self, dt_s: f64) -> Result<StepInfo, PlateError> {
+        RigidPlate::step(self, dt_s)
+    }
+    fn internal_forces_of_step(&self, f: &mut Vec<f64>) {
+        f.clear();
+    }
+    fn step_with_internal(&mut self, dt_s: f64, _f: &mut Vec<f64>) -> Result<StepInfo, PlateError> {
         RigidPlate::step(self, dt_s)
     }
     fn set_prescribed_velocity_all(&mut self, vz_m_s: f64) {
@@ -198,6 +217,12 @@ impl CrushingPlate for Plate {
     }
     fn step(&mut self, dt_s: f64) -> Result<StepInfo, PlateError> {
         delegate!(mut self, p => CrushingPlate::step(p, dt_s))
+    }
+    fn internal_forces_of_step(&self, f: &mut Vec<f64>) {
+        delegate!(self, p => CrushingPlate::internal_forces_of_step(p, f))
+    }
+    fn step_with_internal(&mut self, dt_s: f64, f: &mut Vec<f64>) -> Result<StepInfo, PlateError> {
+        delegate!(mut self, p => CrushingPlate::step_with_internal(p, dt_s, f))
     }
     fn set_prescribed_velocity_all(&mut self, vz_m_s: f64) {
         delegate!(mut self, p => CrushingPlate::set_prescribed_velocity_all(p, vz_m_s))

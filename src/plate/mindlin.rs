@@ -168,6 +168,8 @@ pub struct MindlinPlate {
     v_prev: Vec<f64>,
     /// Internal forces and moments of the last step (N, N m).
     f_int: Vec<f64>,
+    /// The internal forces of the coming step while [`MindlinPlate::step`] forms them.
+    f_next: Vec<f64>,
     /// External z-forces, N (cleared by `begin_step`).
     f_ext: Vec<f64>,
     /// Lumped mass per DOF (kg, kg m^2).
@@ -276,6 +278,7 @@ impl MindlinPlate {
             v: vec![0.0; 3 * nn],
             v_prev: vec![0.0; 3 * nn],
             f_int: vec![0.0; 3 * nn],
+            f_next: vec![0.0; 3 * nn],
             f_ext: vec![0.0; nn],
             mass,
             inv_mass,
@@ -552,9 +555,41 @@ impl MindlinPlate {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(PlateError::InvalidTimeStep(dt_s));
         }
-        self.f_int.fill(0.0);
-        self.stencil
-            .add_forces(&self.mesh, &self.u, &mut self.f_int);
+        let mut f = std::mem::take(&mut self.f_next);
+        self.internal_forces_of_step(&mut f);
+        let step = self.step_with_internal(dt_s, &mut f);
+        self.f_next = f;
+        step
+    }
+
+    /// The first half of [`MindlinPlate::step`]: the internal forces `K u` of the coming
+    /// step into `f` (N and N m, resized to the DOFs). It only reads the plate, so it can
+    /// run while the contact pass reads the plate's surface.
+    pub fn internal_forces_of_step(&self, f: &mut Vec<f64>) {
+        f.resize(self.f_int.len(), 0.0);
+        f.fill(0.0);
+        self.stencil.add_forces(&self.mesh, &self.u, f);
+    }
+
+    /// The second half of [`MindlinPlate::step`] over `dt_s` (s), with the internal forces
+    /// `f_int` that [`MindlinPlate::internal_forces_of_step`] formed since the last step
+    /// (the plate keeps them; `f_int` gets the previous ones back).
+    pub fn step_with_internal(
+        &mut self,
+        dt_s: f64,
+        f_int: &mut Vec<f64>,
+    ) -> Result<StepInfo, PlateError> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(PlateError::InvalidTimeStep(dt_s));
+        }
+        if f_int.len() != self.f_int.len() {
+            return Err(PlateError::InvalidMesh(format!(
+                "step_with_internal needs {} internal forces (3 x nodes), got {}",
+                self.f_int.len(),
+                f_int.len()
+            )));
+        }
+        std::mem::swap(&mut self.f_int, f_int);
         self.v_prev.copy_from_slice(&self.v);
 
         let mut reaction = 0.0;

@@ -707,3 +707,38 @@ fn paper_plate_step_cost() {
         best_kernel * 1e6
     );
 }
+
+/// The step in two halves (the internal forces formed first, as beside the contact pass)
+/// is the one-piece step bit for bit, with a load and a driven corner, over many steps.
+#[test]
+fn step_in_two_halves_equals_the_one_piece_step() {
+    let mut a = MindlinPlate::new(square(6, 1.0), steel(0.05), 0.0).unwrap();
+    hard_simple_support(&mut a);
+    a.prescribe_velocity(0, -0.2).unwrap();
+    let mut b = a.clone();
+    let dt = 0.5 * a.stable_time_step();
+    let mut f = Vec::new();
+    for k in 0..200 {
+        let load = 1.0e4 * (1.0 + (k as f64 * 0.1).sin());
+        for p in [&mut a, &mut b] {
+            p.begin_step();
+            p.add_force(17, load);
+        }
+        b.internal_forces_of_step(&mut f);
+        let (sa, sb) = (
+            a.step(dt).unwrap(),
+            b.step_with_internal(dt, &mut f).unwrap(),
+        );
+        assert_eq!(sa, sb, "step {k}: reaction and work");
+    }
+    assert!(a.centre_displacement() != 0.0, "the plate moves");
+    assert_eq!(a.centre_displacement(), b.centre_displacement());
+    assert_eq!(a.integrator_energy(), b.integrator_energy());
+    assert_eq!(a.external_work(), b.external_work());
+    let mut short = vec![0.0; 3];
+    let msg = b
+        .step_with_internal(dt, &mut short)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("internal forces"), "{msg}");
+}
