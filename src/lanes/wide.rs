@@ -10,7 +10,7 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 use pulp::bytemuck;
 use pulp::Simd;
 
-use super::real::{Lanes, CBRT_MAGIC_F32, CBRT_MAGIC_F64, MAX_LANES};
+use super::real::{Lanes, Real, CBRT_MAGIC_F32, CBRT_MAGIC_F64, MAX_LANES};
 
 /// Double-precision lanes of the SIMD token `S` (the reference arithmetic, lane by lane).
 #[derive(Clone, Copy, Debug)]
@@ -67,6 +67,27 @@ const IOTA: [f64; MAX_LANES] = [
 const IOTA32: [f32; MAX_LANES] = [
     0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0,
 ];
+
+/// How [`fill_halves`] forms a lane from two `f64` values `p` and `q`: `p`, `p - q`, `p + q`.
+const FIRST: u8 = 0;
+const DIFF: u8 = 1;
+const SUM: u8 = 2;
+
+/// Lanes `0..h` of `x` from the first `h` values of `lo = [p, q]`, lanes `h..2 h` from `hi`
+/// ([`FIRST`], [`DIFF`] or [`SUM`] of `p` and `q`, in `f64`, then rounded to the lane
+/// type), lane by lane in registers (the two sets of a chunk side by side).
+#[inline(always)]
+fn fill_halves<E: Real, const PAIR: u8>(x: &mut [E], h: usize, lo: [&[f64]; 2], hi: [&[f64]; 2]) {
+    for (at, [p, q]) in [(0, lo), (h, hi)] {
+        for ((x, p), q) in x[at..at + h].iter_mut().zip(&p[..h]).zip(&q[..h]) {
+            *x = E::of(match PAIR {
+                FIRST => *p,
+                DIFF => p - q,
+                _ => p + q,
+            });
+        }
+    }
+}
 
 macro_rules! ops {
     ($t:ident, $add:ident, $sub:ident, $mul:ident, $div:ident, $neg:ident, $splat:ident) => {
@@ -159,41 +180,23 @@ macro_rules! common {
         }
         #[inline(always)]
         fn load2(cx: S, a: &[f64], b: &[f64]) -> Self {
-            let h = Self::N / 2;
             let mut v: S::$vt = bytemuck::Zeroable::zeroed();
             let x = lanes_of_mut::<_, $e>(&mut v);
-            for (x, p) in x[..h].iter_mut().zip(&a[..h]) {
-                *x = *p as $e;
-            }
-            for (x, p) in x[h..2 * h].iter_mut().zip(&b[..h]) {
-                *x = *p as $e;
-            }
+            fill_halves::<_, FIRST>(x, Self::N / 2, [a, a], [b, b]);
             Self(cx, v)
         }
         #[inline(always)]
         fn load_diff2(cx: S, a1: &[f64], a0: &[f64], b1: &[f64], b0: &[f64]) -> Self {
-            let h = Self::N / 2;
             let mut v: S::$vt = bytemuck::Zeroable::zeroed();
             let x = lanes_of_mut::<_, $e>(&mut v);
-            for ((x, p), q) in x[..h].iter_mut().zip(&a1[..h]).zip(&a0[..h]) {
-                *x = (p - q) as $e;
-            }
-            for ((x, p), q) in x[h..2 * h].iter_mut().zip(&b1[..h]).zip(&b0[..h]) {
-                *x = (p - q) as $e;
-            }
+            fill_halves::<_, DIFF>(x, Self::N / 2, [a1, a0], [b1, b0]);
             Self(cx, v)
         }
         #[inline(always)]
         fn load_sum2(cx: S, a1: &[f64], a0: &[f64], b1: &[f64], b0: &[f64]) -> Self {
-            let h = Self::N / 2;
             let mut v: S::$vt = bytemuck::Zeroable::zeroed();
             let x = lanes_of_mut::<_, $e>(&mut v);
-            for ((x, p), q) in x[..h].iter_mut().zip(&a1[..h]).zip(&a0[..h]) {
-                *x = (p + q) as $e;
-            }
-            for ((x, p), q) in x[h..2 * h].iter_mut().zip(&b1[..h]).zip(&b0[..h]) {
-                *x = (p + q) as $e;
-            }
+            fill_halves::<_, SUM>(x, Self::N / 2, [a1, a0], [b1, b0]);
             Self(cx, v)
         }
         #[inline(always)]
