@@ -68,16 +68,23 @@ const IOTA32: [f32; MAX_LANES] = [
     0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0,
 ];
 
-/// How [`fill_halves`] forms a lane from two `f64` values `p` and `q`: `p`, `p - q`, `p + q`.
+/// How [`from_halves`] forms a lane from two `f64` values `p` and `q`: `p`, `p - q`, `p + q`.
 const FIRST: u8 = 0;
 const DIFF: u8 = 1;
 const SUM: u8 = 2;
 
-/// Lanes `0..h` of `x` from the first `h` values of `lo = [p, q]`, lanes `h..2 h` from `hi`
-/// ([`FIRST`], [`DIFF`] or [`SUM`] of `p` and `q`, in `f64`, then rounded to the lane
-/// type), lane by lane in registers (the two sets of a chunk side by side).
+/// A vector `T` of lanes `E`: lanes `0..N/2` from the first `N/2` values of `lo = [p, q]`,
+/// the others from `hi` ([`FIRST`], [`DIFF`] or [`SUM`] of `p` and `q`, in `f64`, then
+/// rounded to the lane type), lane by lane in registers (the two sets of a chunk side by
+/// side).
 #[inline(always)]
-fn fill_halves<E: Real, const PAIR: u8>(x: &mut [E], h: usize, lo: [&[f64]; 2], hi: [&[f64]; 2]) {
+fn from_halves<T: bytemuck::Pod, E: Real + bytemuck::Pod, const PAIR: u8>(
+    lo: [&[f64]; 2],
+    hi: [&[f64]; 2],
+) -> T {
+    let mut v: T = bytemuck::Zeroable::zeroed();
+    let x = lanes_of_mut::<_, E>(&mut v);
+    let h = x.len() / 2;
     for (at, [p, q]) in [(0, lo), (h, hi)] {
         for ((x, p), q) in x[at..at + h].iter_mut().zip(&p[..h]).zip(&q[..h]) {
             *x = E::of(match PAIR {
@@ -87,6 +94,7 @@ fn fill_halves<E: Real, const PAIR: u8>(x: &mut [E], h: usize, lo: [&[f64]; 2], 
             });
         }
     }
+    v
 }
 
 macro_rules! ops {
@@ -180,24 +188,15 @@ macro_rules! common {
         }
         #[inline(always)]
         fn load2(cx: S, a: &[f64], b: &[f64]) -> Self {
-            let mut v: S::$vt = bytemuck::Zeroable::zeroed();
-            let x = lanes_of_mut::<_, $e>(&mut v);
-            fill_halves::<_, FIRST>(x, Self::N / 2, [a, a], [b, b]);
-            Self(cx, v)
+            Self(cx, from_halves::<_, $e, FIRST>([a, a], [b, b]))
         }
         #[inline(always)]
         fn load_diff2(cx: S, a1: &[f64], a0: &[f64], b1: &[f64], b0: &[f64]) -> Self {
-            let mut v: S::$vt = bytemuck::Zeroable::zeroed();
-            let x = lanes_of_mut::<_, $e>(&mut v);
-            fill_halves::<_, DIFF>(x, Self::N / 2, [a1, a0], [b1, b0]);
-            Self(cx, v)
+            Self(cx, from_halves::<_, $e, DIFF>([a1, a0], [b1, b0]))
         }
         #[inline(always)]
         fn load_sum2(cx: S, a1: &[f64], a0: &[f64], b1: &[f64], b0: &[f64]) -> Self {
-            let mut v: S::$vt = bytemuck::Zeroable::zeroed();
-            let x = lanes_of_mut::<_, $e>(&mut v);
-            fill_halves::<_, SUM>(x, Self::N / 2, [a1, a0], [b1, b0]);
-            Self(cx, v)
+            Self(cx, from_halves::<_, $e, SUM>([a1, a0], [b1, b0]))
         }
         #[inline(always)]
         fn store2(self, a: &mut [f64], b: &mut [f64]) {

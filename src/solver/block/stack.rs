@@ -443,7 +443,6 @@ impl<T: Real> LadderOp<T> for TileWalk<'_, '_, T> {
                 nodes: g.fz,
             };
             let mut sinks = [sink(f0), sink(f1)];
-            let mut parts = [Partial::default(), Partial::default()];
             let e = walk_pair(
                 ladder,
                 fp,
@@ -455,10 +454,9 @@ impl<T: Real> LadderOp<T> for TileWalk<'_, '_, T> {
                 g.dt,
                 &mut sinks,
                 &mut rows,
-                &mut parts,
+                &mut acc.max_inv_dt,
             );
-            for (set, (part, e)) in parts.iter().zip(e).enumerate() {
-                acc.add(part);
+            for (set, e) in e.into_iter().enumerate() {
                 if let (None, Some((k, v))) = (err, e) {
                     err = Some((set, j0 + k, v));
                 }

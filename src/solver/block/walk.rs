@@ -20,7 +20,6 @@ use crate::lanes::{Ladder, Lanes, Real, MAX_LANES};
 use crate::material::LawLanes;
 
 use super::states::GroupFields;
-use super::Partial;
 
 /// What a walk reads of one set (constants in the kernel's precision `T`).
 pub(super) struct SetView<'a, T: Real> {
@@ -114,7 +113,7 @@ impl SharedNodes {
 
 /// Walks the elements `j0 + 0..cells` of a stack of one set (`st`: their states) and
 /// puts the forces ON its node levels into `sink` (N); adds the energies into the level
-/// rows `lv` and the largest inverse step to `acc`.
+/// rows `lv` and raises `max_inv_dt` (1/s) to the largest inverse step.
 ///
 /// Chunks: as many of each lane type of the ladder as fit, widest first; a remainder of
 /// more than half a type's lanes takes one chunk of that type with the lanes beyond the
@@ -132,7 +131,7 @@ pub(super) fn walk_stack<L: Ladder>(
     dt: f64,
     sink: &mut ForceSink<'_>,
     lv: &mut LevelSums<'_>,
-    acc: &mut Partial,
+    max_inv_dt: &mut f64,
 ) -> Inversion {
     let cells = st.cells;
     let fstride = sink.scratch.len() / 4;
@@ -144,13 +143,13 @@ pub(super) fn walk_stack<L: Ladder>(
         ($v:ty, $cx:expr) => {{
             let n = <$v as Lanes>::N;
             let e = whole_chunks::<$v>(
-                $cx, &mut k, cells, fp, set, j0, st, nodes, dt, sink, &mut carry, lv, acc,
+                $cx, &mut k, cells, fp, set, j0, st, nodes, dt, sink, &mut carry, lv, max_inv_dt,
             );
             err = err.or(e);
             if 2 * (cells - k) > n {
                 let m = cells - k;
                 let e = chunk::<$v>(
-                    $cx, k, m, fp, set, j0, st, nodes, dt, sink, &mut carry, lv, acc,
+                    $cx, k, m, fp, set, j0, st, nodes, dt, sink, &mut carry, lv, max_inv_dt,
                 );
                 err = err.or(e);
                 k += m;
@@ -180,8 +179,8 @@ fn finish(cells: usize, nodes: &StackNodes, sink: &mut ForceSink<'_>, carry: &[f
     }
 }
 
-/// Both sets of a stack ([`walk_stack`] of set 0, then of set 1: the same sums into
-/// `acc[0]` and `acc[1]` and the same forces). When the widest lanes leave a remainder of
+/// Both sets of a stack ([`walk_stack`] of set 0, then of set 1: the same level sums, the
+/// same largest inverse step and the same forces). When the widest lanes leave a remainder of
 /// at most half their count in each set and `pairs` (the sets' laws share lanes), the two
 /// remainders share one chunk of the widest lanes: set 0 in the lower half, set 1 in the
 /// upper half (12 elements in 8 single-precision AVX2 lanes: 8 + 8 + one shared chunk
@@ -199,7 +198,7 @@ pub(super) fn walk_pair<L: Ladder>(
     dt: f64,
     sinks: &mut [ForceSink<'_>; 2],
     lv: &mut [LevelSums<'_>; 2],
-    acc: &mut [Partial; 2],
+    max_inv_dt: &mut f64,
 ) -> [Inversion; 2] {
     let cells = st[0].cells;
     let n = <L::Wide as Lanes>::N;
@@ -218,7 +217,7 @@ pub(super) fn walk_pair<L: Ladder>(
                 dt,
                 &mut sinks[i],
                 &mut lv[i],
-                &mut acc[i],
+                max_inv_dt,
             );
         }
         return err;
@@ -241,12 +240,12 @@ pub(super) fn walk_pair<L: Ladder>(
             &mut sinks[i],
             &mut carry[i],
             &mut lv[i],
-            &mut acc[i],
+            max_inv_dt,
         );
         debug_assert_eq!(k, full, "whole chunks up to the remainder");
     }
     let e = pair_chunk::<L::Wide>(
-        cx, full, r, fp, sets, j0, st, nodes, dt, sinks, &mut carry, lv, acc,
+        cx, full, r, fp, sets, j0, st, nodes, dt, sinks, &mut carry, lv, max_inv_dt,
     );
     for i in 0..2 {
         err[i] = err[i].or(e[i]);
@@ -273,7 +272,7 @@ fn pair_chunk<V: Lanes>(
     sinks: &mut [ForceSink<'_>; 2],
     carry: &mut [[f64; 4]; 2],
     lv: &mut [LevelSums<'_>; 2],
-    acc: &mut [Partial; 2],
+    max_inv_dt: &mut f64,
 ) -> [Inversion; 2] {
     let (n, h) = (V::N, V::N / 2);
     let cells = st[0].cells;
@@ -378,9 +377,7 @@ fn pair_chunk<V: Lanes>(
     work.add_to_first2(&mut l0.internal[k..], &mut l1.internal[k..], m);
     damping.add_to_first2(&mut l0.damping[k..], &mut l1.damping[k..], m);
     hourglass.add_to_first2(&mut l0.hourglass[k..], &mut l1.hourglass[k..], m);
-    // The largest inverse step of the chunk goes to set 0 (the pass takes the largest of
-    // all: the same result).
-    acc[0].max_inv_dt = acc[0].max_inv_dt.max(pick!(out.inv_dt, zero).reduce_max());
+    *max_inv_dt = max_inv_dt.max(pick!(out.inv_dt, zero).reduce_max());
     let [k0, k1] = sinks;
     let direct = k0.direct;
     debug_assert_eq!(direct, k1.direct, "both sets of a stack share the corners");
@@ -428,12 +425,14 @@ fn whole_chunks<V: Lanes>(
     sink: &mut ForceSink<'_>,
     carry: &mut [f64; 4],
     lv: &mut LevelSums<'_>,
-    acc: &mut Partial,
+    max_inv_dt: &mut f64,
 ) -> Inversion {
     let n = V::N;
     let mut err = None;
     while cells - *k >= n {
-        let e = chunk::<V>(cx, *k, n, fp, set, j0, st, nodes, dt, sink, carry, lv, acc);
+        let e = chunk::<V>(
+            cx, *k, n, fp, set, j0, st, nodes, dt, sink, carry, lv, max_inv_dt,
+        );
         err = err.or(e);
         *k += n;
     }
@@ -456,7 +455,7 @@ fn chunk<V: Lanes>(
     sink: &mut ForceSink<'_>,
     carry: &mut [f64; 4],
     lv: &mut LevelSums<'_>,
-    acc: &mut Partial,
+    max_inv_dt: &mut f64,
 ) -> Inversion {
     let n = V::N;
     let fstride = sink.scratch.len() / 4;
@@ -536,7 +535,7 @@ fn chunk<V: Lanes>(
     work.add_to(&mut lv.internal[k..]);
     keep(out.damping_j).add_to(&mut lv.damping[k..]);
     keep(out.hourglass_j).add_to(&mut lv.hourglass[k..]);
-    acc.max_inv_dt = acc.max_inv_dt.max(keep(out.inv_dt).reduce_max());
+    *max_inv_dt = max_inv_dt.max(keep(out.inv_dt).reduce_max());
     for c in 0..4 {
         let (fb, ft) = (keep(out.fb[c]), keep(out.ft[c]));
         let level = fb + ft.shift_in(cx, carry[c]);
