@@ -23,7 +23,8 @@ pub struct BenchConfig {
 
 /// Runs the benchmark and returns its `key: value` lines (`hexahedra`, `shells`, `nodes`,
 /// `steps`, `wall_s`, `steps_per_s`, `ns_per_element_step`, `time_step_s`,
-/// `projected_full_run_s`, `peak_memory_mib`, `threads`, `precision`, `simd`, ...).
+/// `projected_full_run_s`, `peak_memory_mib`, `threads`, `precision`, `simd`, and on more
+/// than one thread `thread_round_trip_ns`, before and after the run).
 pub fn bench(config: &BenchConfig) -> Result<Vec<(String, String)>> {
     let options = BenchOptions {
         steps: config.steps,

@@ -24,6 +24,7 @@ use crate::lanes::{Precision, SimdLevel};
 use crate::scenario::{self, PlateSpec, RunKind, Scenario};
 
 use super::build::stage_spec;
+use super::core_latency::thread_round_trip_ns;
 use super::options::NoProgress;
 use super::stage::{build_patch, run_stage, NoSink, StageEnd, StageSpec};
 
@@ -203,6 +204,12 @@ pub struct BenchResult {
     /// Arithmetic of the element kernel and the SIMD instructions its lanes used.
     pub precision: Precision,
     pub simd: &'static str,
+    /// With more than one thread: the round trip of a cache line between two threads
+    /// ([`thread_round_trip_ns`]), ns, measured before the warm-up and after the timed
+    /// steps. Tens of ns where the cores share a cache, hundreds where they do not (a
+    /// virtual machine's vCPUs may be placed either way and moved): two-thread timings
+    /// are comparable only between runs with similar values.
+    pub round_trip_ns: Option<[f64; 2]>,
 }
 
 impl BenchResult {
@@ -224,7 +231,7 @@ impl BenchResult {
     /// The `key: value` lines the CLI prints.
     pub fn lines(&self) -> Vec<(String, String)> {
         let kv = |k: &str, v: String| (k.to_string(), v);
-        vec![
+        let mut lines = vec![
             kv("shape", self.shape.name().to_string()),
             kv("element_size_m", format!("{}", self.element_size_m)),
             kv("hexahedra", self.hexahedra.to_string()),
@@ -250,7 +257,14 @@ impl BenchResult {
             kv("threads", self.threads.to_string()),
             kv("precision", self.precision.name().to_string()),
             kv("simd", self.simd.to_string()),
-        ]
+        ];
+        if let Some([before, after]) = self.round_trip_ns {
+            lines.push(kv(
+                "thread_round_trip_ns",
+                format!("{before:.0} {after:.0}"),
+            ));
+        }
+        lines
     }
 }
 
@@ -445,6 +459,9 @@ pub fn bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
     }
 }
 
+/// Wall time of one round-trip measurement.
+const ROUND_TRIP_BUDGET: std::time::Duration = std::time::Duration::from_millis(20);
+
 fn run_bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
     let (s, spec) = bench_stage_of(options.element_size_m, options.shape, options.precision)?;
     let slow = match &s.kind {
@@ -472,8 +489,16 @@ fn run_bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
         .start_plate(driver.plate_velocity())
         .map_err(|e| BenchError::Setup(e.to_string()))?;
     let (hexahedra, shells, nodes) = (patch.hexahedra(), patch.shells(), patch.node_count());
+    let threads = rayon::current_num_threads();
+    let round_trip = || {
+        (threads > 1)
+            .then(|| thread_round_trip_ns(ROUND_TRIP_BUDGET))
+            .flatten()
+    };
+    let before = round_trip();
     let cancel = AtomicBool::new(false);
     let r = run_stage(&spec, patch, &mut driver, &mut NoSink, &NoProgress, &cancel);
+    let after = round_trip();
     if !driver.done {
         let message = match &r.end {
             StageEnd::Failed { message, .. } => message.clone(),
@@ -502,10 +527,11 @@ fn run_bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
         penetration_m: driver.travel_m,
         force_n,
         peak_memory_mib: peak_memory_mib(),
-        threads: rayon::current_num_threads(),
+        threads,
         full_run_s,
         precision: options.precision,
         simd: SimdLevel::detect().name(),
+        round_trip_ns: before.zip(after).map(|(b, a)| [b, a]),
     })
 }
 
@@ -587,11 +613,32 @@ mod tests {
                 "key {key} missing from {lines:?}"
             );
         }
+        assert_eq!(
+            r.round_trip_ns, None,
+            "one thread: no round trip to measure"
+        );
         assert!(bench(&BenchOptions {
             steps: 0,
             ..options.clone()
         })
         .is_err());
+        // Two threads: the round trip between them, before and after the run.
+        let two = bench(&BenchOptions {
+            threads: Some(2),
+            steps: 5,
+            ..options.clone()
+        })
+        .expect("the bench runs on two threads");
+        let rt = two.round_trip_ns.expect("two threads: a round trip");
+        assert!(
+            rt.iter().all(|ns| ns.is_finite() && *ns > 0.0),
+            "round trips {rt:?} ns: expected finite times > 0"
+        );
+        assert!(
+            two.lines().iter().any(|(k, _)| k == "thread_round_trip_ns"),
+            "key thread_round_trip_ns missing from {:?}",
+            two.lines()
+        );
         // Every shape benches on the same base, with contact after the warm-up.
         for shape in BenchShape::ALL {
             let r = bench(&BenchOptions {

@@ -9,11 +9,12 @@
 //! `rules` (the UR I2 design load, the load patch at the peak), `summary` (stage results ->
 //! report figures, the Popov estimate), `schedule` (the plan's bounds and stage-3 schedule),
 //! `outcome`, `job` (what the stages of one job share), `run`, `plan`, `write` (the report
-//! folder), `bench`; `dyna_export` (the LS-DYNA deck of a scenario's patch) needs only
+//! folder), `bench` (with `core_latency`, the threads' round trip it reports); `dyna_export` (the LS-DYNA deck of a scenario's patch) needs only
 //! `build`.
 
 mod bench;
 mod build;
+mod core_latency;
 mod csv_sink;
 mod dyna_export;
 mod impact_setup;
@@ -34,6 +35,7 @@ pub use bench::{
     BenchOptions, BenchResult, BenchShape,
 };
 pub use build::{patch_config, process_surface, stage_spec};
+pub use core_latency::thread_round_trip_ns;
 pub use csv_sink::CsvSink;
 pub use dyna_export::{dyna_model, export_dyna, DeckSummary};
 pub use impact_setup::ImpactSetup;
