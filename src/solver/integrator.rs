@@ -200,10 +200,12 @@ pub(crate) fn integrate_free_run_z(
                 let free = mask[l + j] > 0.0;
                 let v_free = v_old + f / m * dt;
                 let v_new = if free & (m > 0.0) { v_free } else { 0.0 };
-                // Reaction needed to impose the motion of a constrained node: m a - f.
-                let reaction = m * (v_new - v_old) / dt - f;
-                let work = reaction * 0.5 * (v_old + v_new) * dt;
-                cw[j] += if free { 0.0 } else { work };
+                if !free {
+                    // Reaction needed to impose the motion of a constrained node: m a - f
+                    // (a free node adds nothing: `cw + 0` is `cw`, which is never -0).
+                    let reaction = m * (v_new - v_old) / dt - f;
+                    cw[j] += reaction * 0.5 * (v_old + v_new) * dt;
+                }
                 ke[j] += 0.5 * m * v_old * v_new;
                 vz[l + j] = v_new;
                 z[l + j] += v_new * dt;
@@ -254,9 +256,13 @@ pub(crate) fn integrate_free_run_z_lanes<V: Lanes<Scalar = f64>>(
         let free = V::load(cx, &mask_z[l..]).gt(zero);
         let v_free = v_old + f / m * dtv;
         let v_new = V::select(V::and(free, m.gt(zero)), v_free, zero);
-        let reaction = m * (v_new - v_old) / dtv - f;
-        let work = reaction * half * (v_old + v_new) * dtv;
-        cw = cw + V::select(free, zero, work);
+        if V::first_false(free) < 4 {
+            // Some node is constrained: the work of its reaction (the free lanes add 0, and
+            // a chunk of free nodes only, most of them, skips the division).
+            let reaction = m * (v_new - v_old) / dtv - f;
+            let work = reaction * half * (v_old + v_new) * dtv;
+            cw = cw + V::select(free, zero, work);
+        }
         ke = ke + half * m * v_old * v_new;
         v_new.store(&mut vz[l..]);
         (V::load(cx, &z[l..]) + v_new * dtv).store(&mut z[l..]);
