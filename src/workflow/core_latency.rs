@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 const MAX_ROUND_TRIPS: u64 = 100_000;
 
 /// The mean round trip (ns) of a value passed back and forth between this thread and a
-/// second one spinning on the same cache line, over at most [`MAX_ROUND_TRIPS`] trips or
+/// second one spinning on the same cache line, over at most 100,000 trips or
 /// about `budget` of wall time, whichever ends first (a machine with one core still ends:
 /// each trip then waits for the scheduler). `None` if the second thread does not start.
 pub fn thread_round_trip_ns(budget: Duration) -> Option<f64> {
