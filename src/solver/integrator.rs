@@ -256,7 +256,7 @@ pub(crate) fn integrate_free_run_z_lanes<V: Lanes<Scalar = f64>>(
         let free = V::load(cx, &mask_z[l..]).gt(zero);
         let v_free = v_old + f / m * dtv;
         let v_new = V::select(V::and(free, m.gt(zero)), v_free, zero);
-        if V::first_false(free) < 4 {
+        if V::first_false(free) < V::N {
             // Some node is constrained: the work of its reaction (the free lanes add 0, and
             // a chunk of free nodes only, most of them, skips the division).
             let reaction = m * (v_new - v_old) / dtv - f;

@@ -9,8 +9,8 @@
 //! `rules` (the UR I2 design load, the load patch at the peak), `summary` (stage results ->
 //! report figures, the Popov estimate), `schedule` (the plan's bounds and stage-3 schedule),
 //! `outcome`, `job` (what the stages of one job share), `run`, `plan`, `write` (the report
-//! folder), `bench` (with `core_latency`, the threads' round trip it reports); `dyna_export` (the LS-DYNA deck of a scenario's patch) needs only
-//! `build`.
+//! folder), `bench` (with `core_latency`, the threads' round trip it reports);
+//! `dyna_export` (the LS-DYNA deck of a scenario's patch) needs only `build`.
 
 mod bench;
 mod build;
