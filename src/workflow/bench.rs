@@ -442,7 +442,8 @@ pub fn bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
         )));
     }
     match options.threads {
-        None => run_bench(options),
+        // On a worker of the global pool, as `run` and `plan` work (see `with_threads`).
+        None => rayon::scope(|_| run_bench(options)),
         Some(0) => Err(BenchError::InvalidOption(
             "threads must be >= 1 (give --threads T)".into(),
         )),

@@ -232,7 +232,14 @@ impl<'a> Job<'a> {
 }
 
 /// Runs `f` on a pool of the threads [`RunOptions::threads`] or the scenario's
-/// `solver.threads` ask for; on the global pool (all cores) when neither does.
+/// `solver.threads` ask for; on the global pool (all cores, or as the caller built it)
+/// when neither does.
+///
+/// Either way `f` runs on a worker thread of its pool. Called from a thread outside any
+/// pool (the CLI's main thread), every parallel section of every step would otherwise be
+/// handed to the pool while the calling thread sleeps on a lock until it is done (rayon's
+/// "cold" path: a lock and a wake-up per section, several per step): that cost 2 % of a
+/// paper-resolution step and about a tenth of the bundled ship plan's model time.
 pub(crate) fn with_threads<T: Send>(
     s: &Scenario,
     options: &RunOptions<'_>,
@@ -241,7 +248,9 @@ pub(crate) fn with_threads<T: Send>(
     let (setting, threads) = match (options.thread_count(), s.solver.threads) {
         (Some(n), _) => ("RunOptions::threads", n),
         (None, Some(n)) => ("solver.threads", n),
-        (None, None) => return f(),
+        // (`scope` runs its closure on a worker of the current pool: the global pool's
+        // from outside any pool, the caller's own inside one.)
+        (None, None) => return rayon::scope(|_| f()),
     };
     if threads == 0 {
         return Err(Error::ThreadPool {
@@ -259,4 +268,36 @@ pub(crate) fn with_threads<T: Send>(
             message: e.to_string(),
         })?
         .install(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The workflow runs on a worker of its pool whether or not a thread count is asked
+    /// for (not on the caller's thread, which would hand each parallel section over).
+    #[test]
+    fn the_workflow_runs_on_a_pool_worker() {
+        let s = Scenario::from_toml_str(include_str!("../../scenarios/ship.toml"), "ship.toml")
+            .expect("the bundled scenario is valid");
+        let on_worker = |options: RunOptions<'_>| {
+            with_threads(&s, &options, || {
+                Ok((
+                    rayon::current_thread_index().is_some(),
+                    rayon::current_num_threads(),
+                ))
+            })
+            .expect("the pool starts")
+        };
+        let (worker, _) = on_worker(RunOptions::new());
+        assert!(
+            worker,
+            "no thread count: ran on the caller's thread, not a pool worker"
+        );
+        assert_eq!(
+            on_worker(RunOptions::new().threads(3)),
+            (true, 3),
+            "RunOptions::threads(3): (on a worker, pool size)"
+        );
+    }
 }
