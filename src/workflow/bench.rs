@@ -25,6 +25,7 @@ use crate::scenario::{self, PlateSpec, RunKind, Scenario};
 
 use super::build::stage_spec;
 use super::core_latency::thread_round_trip_ns;
+use super::job::on_pool_worker;
 use super::options::NoProgress;
 use super::stage::{build_patch, run_stage, NoSink, StageEnd, StageSpec};
 
@@ -441,23 +442,16 @@ pub fn bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
             options.warmup_penetration_m
         )));
     }
-    match options.threads {
-        // On a worker of the global pool, as `run` and `plan` work (see `with_threads`).
-        None => rayon::scope(|_| run_bench(options)),
-        Some(0) => Err(BenchError::InvalidOption(
+    if options.threads == Some(0) {
+        return Err(BenchError::InvalidOption(
             "threads must be >= 1 (give --threads T)".into(),
-        )),
-        Some(t) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .map_err(|e| BenchError::ThreadPool {
-                    threads: t,
-                    message: e.to_string(),
-                })?;
-            pool.install(|| run_bench(options))
-        }
+        ));
     }
+    // On a worker of its pool, as `run` and `plan` work.
+    on_pool_worker(options.threads, || run_bench(options)).map_err(|e| BenchError::ThreadPool {
+        threads: options.threads.unwrap_or(0),
+        message: e.to_string(),
+    })?
 }
 
 /// Wall time of one round-trip measurement.

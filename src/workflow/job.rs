@@ -233,41 +233,56 @@ impl<'a> Job<'a> {
 
 /// Runs `f` on a pool of the threads [`RunOptions::threads`] or the scenario's
 /// `solver.threads` ask for; on the global pool (all cores, or as the caller built it)
-/// when neither does.
-///
-/// Either way `f` runs on a worker thread of its pool. Called from a thread outside any
-/// pool (the CLI's main thread), every parallel section of every step would otherwise be
-/// handed to the pool while the calling thread sleeps on a lock until it is done (rayon's
-/// "cold" path: a lock and a wake-up per section, several per step): that cost 2 % of a
-/// paper-resolution step and about a tenth of the bundled ship plan's model time.
+/// when neither does ([`on_pool_worker`]).
 pub(crate) fn with_threads<T: Send>(
     s: &Scenario,
     options: &RunOptions<'_>,
     f: impl FnOnce() -> Result<T, Error> + Send,
 ) -> Result<T, Error> {
-    let (setting, threads) = match (options.thread_count(), s.solver.threads) {
-        (Some(n), _) => ("RunOptions::threads", n),
-        (None, Some(n)) => ("solver.threads", n),
-        // (`scope` runs its closure on a worker of the current pool: the global pool's
-        // from outside any pool, the caller's own inside one.)
-        (None, None) => return rayon::scope(|_| f()),
+    let asked = match (options.thread_count(), s.solver.threads) {
+        (Some(n), _) => Some(("RunOptions::threads", n)),
+        (None, Some(n)) => Some(("solver.threads", n)),
+        (None, None) => None,
     };
-    if threads == 0 {
+    if let Some((setting, 0)) = asked {
         return Err(Error::ThreadPool {
             setting,
-            threads,
+            threads: 0,
             message: "give at least 1 thread".to_string(),
         });
     }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Error::ThreadPool {
+    on_pool_worker(asked.map(|(_, n)| n), f).map_err(|e| {
+        // (Only a pool of its own can fail to start: `asked` is `Some`.)
+        let (setting, threads) = asked.unwrap_or(("threads", 0));
+        Error::ThreadPool {
             setting,
             threads,
             message: e.to_string(),
-        })?
-        .install(f)
+        }
+    })?
+}
+
+/// Runs `f` on a worker thread: of a new pool of `threads` (>= 1) threads, or of the
+/// current pool for `None` (the global pool's from outside any pool, the caller's own
+/// inside one). Called from a thread outside any pool (the CLI's main thread), every
+/// parallel section of every step would otherwise be handed to the pool while the calling
+/// thread sleeps on a lock until it is done (rayon's "cold" path: a lock and a wake-up per
+/// section, several per step): that cost 2 % of a paper-resolution step and about a tenth
+/// of the bundled ship plan's model time.
+///
+/// # Errors
+/// The new pool does not start.
+pub(crate) fn on_pool_worker<R: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> R + Send,
+) -> Result<R, rayon::ThreadPoolBuildError> {
+    match threads {
+        None => Ok(rayon::scope(|_| f())),
+        Some(n) => Ok(rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()?
+            .install(f)),
+    }
 }
 
 #[cfg(test)]
