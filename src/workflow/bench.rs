@@ -11,6 +11,7 @@
 //! crushes into the apex quickly ([`BenchOptions::warmup_rate_m_s`]) to
 //! [`BenchOptions::warmup_penetration_m`]; the timed steps then run at the paper's rate.
 
+use std::num::NonZeroUsize;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
@@ -25,7 +26,7 @@ use crate::scenario::{self, PlateSpec, RunKind, Scenario};
 
 use super::build::stage_spec;
 use super::core_latency::thread_round_trip_ns;
-use super::job::on_pool_worker;
+use super::job::{on_current_pool_worker, on_new_pool_worker};
 use super::options::NoProgress;
 use super::stage::{build_patch, run_stage, NoSink, StageEnd, StageSpec};
 
@@ -442,16 +443,24 @@ pub fn bench(options: &BenchOptions) -> Result<BenchResult, BenchError> {
             options.warmup_penetration_m
         )));
     }
-    if options.threads == Some(0) {
-        return Err(BenchError::InvalidOption(
-            "threads must be >= 1 (give --threads T)".into(),
-        ));
-    }
+    let threads = options
+        .threads
+        .map(|n| {
+            NonZeroUsize::new(n).ok_or_else(|| {
+                BenchError::InvalidOption("threads must be >= 1 (give --threads T)".into())
+            })
+        })
+        .transpose()?;
     // On a worker of its pool, as `run` and `plan` work.
-    on_pool_worker(options.threads, || run_bench(options)).map_err(|e| BenchError::ThreadPool {
-        threads: options.threads.unwrap_or(0),
-        message: e.to_string(),
-    })?
+    match threads {
+        None => on_current_pool_worker(|| run_bench(options)),
+        Some(n) => {
+            on_new_pool_worker(n, || run_bench(options)).map_err(|e| BenchError::ThreadPool {
+                threads: n.get(),
+                message: e.to_string(),
+            })?
+        }
+    }
 }
 
 /// Wall time of one round-trip measurement.
@@ -549,6 +558,24 @@ mod tests {
         }
         assert_eq!(s.spalls.len(), 6, "the paper's six spall events");
         assert!(bench_scenario(0.0).is_err() && bench_scenario(f64::NAN).is_err());
+    }
+
+    /// `--threads 0` is refused before any work (rayon would read 0 as "all cores").
+    #[test]
+    fn zero_threads_are_refused() {
+        let options = BenchOptions {
+            threads: Some(0),
+            steps: 1,
+            element_size_m: 0.12,
+            ..BenchOptions::default()
+        };
+        match bench(&options) {
+            Err(BenchError::InvalidOption(m)) => assert!(
+                m.contains("threads must be >= 1"),
+                "the message names the option: {m}"
+            ),
+            other => panic!("threads 0: expected an invalid-option error, got {other:?}"),
+        }
     }
 
     #[test]

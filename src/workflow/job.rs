@@ -2,6 +2,7 @@
 //! set-up made once, the folder of the field output), how a stage is built and run (with
 //! its CSV sink and observers), and the [`Outcome`] at the end.
 
+use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
 
 use crate::coupling::{PlateDriver, PrescribedMotion};
@@ -233,7 +234,7 @@ impl<'a> Job<'a> {
 
 /// Runs `f` on a pool of the threads [`RunOptions::threads`] or the scenario's
 /// `solver.threads` ask for; on the global pool (all cores, or as the caller built it)
-/// when neither does ([`on_pool_worker`]).
+/// when neither does ([`on_current_pool_worker`]).
 pub(crate) fn with_threads<T: Send>(
     s: &Scenario,
     options: &RunOptions<'_>,
@@ -244,45 +245,47 @@ pub(crate) fn with_threads<T: Send>(
         (None, Some(n)) => Some(("solver.threads", n)),
         (None, None) => None,
     };
-    if let Some((setting, 0)) = asked {
+    let Some((setting, n)) = asked else {
+        return on_current_pool_worker(f);
+    };
+    let Some(threads) = NonZeroUsize::new(n) else {
         return Err(Error::ThreadPool {
             setting,
             threads: 0,
             message: "give at least 1 thread".to_string(),
         });
-    }
-    on_pool_worker(asked.map(|(_, n)| n), f).map_err(|e| {
-        // (Only a pool of its own can fail to start: `asked` is `Some`.)
-        let (setting, threads) = asked.unwrap_or(("threads", 0));
-        Error::ThreadPool {
-            setting,
-            threads,
-            message: e.to_string(),
-        }
+    };
+    on_new_pool_worker(threads, f).map_err(|e| Error::ThreadPool {
+        setting,
+        threads: n,
+        message: e.to_string(),
     })?
 }
 
-/// Runs `f` on a worker thread: of a new pool of `threads` (>= 1) threads, or of the
-/// current pool for `None` (the global pool's from outside any pool, the caller's own
-/// inside one). Called from a thread outside any pool (the CLI's main thread), every
-/// parallel section of every step would otherwise be handed to the pool while the calling
-/// thread sleeps on a lock until it is done (rayon's "cold" path: a lock and a wake-up per
-/// section, several per step): that cost 2 % of a paper-resolution step and about a tenth
-/// of the bundled ship plan's model time.
+/// Runs `f` on a worker thread of the current pool (the global pool's from outside any
+/// pool, the caller's own inside one). Called from a thread outside any pool (the CLI's
+/// main thread), every parallel section of every step would otherwise be handed to the
+/// pool while the calling thread sleeps on a lock until it is done (rayon's "cold" path: a
+/// lock and a wake-up per section, several per step): that cost 2 % of a
+/// paper-resolution step and about a tenth of the bundled ship plan's model time.
+pub(crate) fn on_current_pool_worker<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| f())
+}
+
+/// Runs `f` on a worker thread of a new pool of `threads` threads (a count of 0 cannot
+/// reach rayon, where it would mean "all cores"); see [`on_current_pool_worker`] for why
+/// on a worker.
 ///
 /// # Errors
 /// The new pool does not start.
-pub(crate) fn on_pool_worker<R: Send>(
-    threads: Option<usize>,
+pub(crate) fn on_new_pool_worker<R: Send>(
+    threads: NonZeroUsize,
     f: impl FnOnce() -> R + Send,
 ) -> Result<R, rayon::ThreadPoolBuildError> {
-    match threads {
-        None => Ok(rayon::scope(|_| f())),
-        Some(n) => Ok(rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()?
-            .install(f)),
-    }
+    Ok(rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.get())
+        .build()?
+        .install(f))
 }
 
 #[cfg(test)]
@@ -313,6 +316,45 @@ mod tests {
             on_worker(RunOptions::new().threads(3)),
             (true, 3),
             "RunOptions::threads(3): (on a worker, pool size)"
+        );
+    }
+
+    /// A thread count of 0 is refused with the setting that asked for it (rayon would read
+    /// it as "all cores"); the job does not start.
+    #[test]
+    fn zero_threads_are_refused_with_their_setting() {
+        let mut s = Scenario::from_toml_str(include_str!("../../scenarios/ship.toml"), "ship.toml")
+            .expect("the bundled scenario is valid");
+        let started = std::sync::atomic::AtomicBool::new(false);
+        let job = || {
+            started.store(true, std::sync::atomic::Ordering::SeqCst);
+            Ok(())
+        };
+        let options = RunOptions::new().threads(0);
+        match with_threads(&s, &options, job) {
+            Err(Error::ThreadPool {
+                setting, threads, ..
+            }) => assert_eq!(
+                (setting, threads),
+                ("RunOptions::threads", 0),
+                "the error names the option"
+            ),
+            other => panic!("RunOptions::threads(0): expected a thread-pool error, got {other:?}"),
+        }
+        s.solver.threads = Some(0);
+        match with_threads(&s, &RunOptions::new(), job) {
+            Err(Error::ThreadPool {
+                setting, threads, ..
+            }) => assert_eq!(
+                (setting, threads),
+                ("solver.threads", 0),
+                "the error names the scenario key"
+            ),
+            other => panic!("solver.threads = 0: expected a thread-pool error, got {other:?}"),
+        }
+        assert!(
+            !started.load(std::sync::atomic::Ordering::SeqCst),
+            "the job ran although its thread count was refused"
         );
     }
 }
