@@ -323,34 +323,30 @@ mod tests {
     /// it as "all cores"); the job does not start.
     #[test]
     fn zero_threads_are_refused_with_their_setting() {
-        let mut s = Scenario::from_toml_str(include_str!("../../scenarios/ship.toml"), "ship.toml")
+        let s = Scenario::from_toml_str(include_str!("../../scenarios/ship.toml"), "ship.toml")
             .expect("the bundled scenario is valid");
+        let mut zero_in_scenario = s.clone();
+        zero_in_scenario.solver.threads = Some(0);
         let started = std::sync::atomic::AtomicBool::new(false);
         let job = || {
             started.store(true, std::sync::atomic::Ordering::SeqCst);
             Ok(())
         };
-        let options = RunOptions::new().threads(0);
-        match with_threads(&s, &options, job) {
-            Err(Error::ThreadPool {
-                setting, threads, ..
-            }) => assert_eq!(
-                (setting, threads),
-                ("RunOptions::threads", 0),
-                "the error names the option"
-            ),
-            other => panic!("RunOptions::threads(0): expected a thread-pool error, got {other:?}"),
-        }
-        s.solver.threads = Some(0);
-        match with_threads(&s, &RunOptions::new(), job) {
-            Err(Error::ThreadPool {
-                setting, threads, ..
-            }) => assert_eq!(
-                (setting, threads),
-                ("solver.threads", 0),
-                "the error names the scenario key"
-            ),
-            other => panic!("solver.threads = 0: expected a thread-pool error, got {other:?}"),
+        let cases = [
+            (&s, RunOptions::new().threads(0), "RunOptions::threads"),
+            (&zero_in_scenario, RunOptions::new(), "solver.threads"),
+        ];
+        for (scenario, options, expected) in cases {
+            match with_threads(scenario, &options, job) {
+                Err(Error::ThreadPool {
+                    setting, threads, ..
+                }) => assert_eq!(
+                    (setting, threads),
+                    (expected, 0),
+                    "the error names where the 0 came from"
+                ),
+                other => panic!("{expected} = 0: expected a thread-pool error, got {other:?}"),
+            }
         }
         assert!(
             !started.load(std::sync::atomic::Ordering::SeqCst),
