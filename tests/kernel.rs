@@ -266,3 +266,160 @@ fn every_simd_level_gives_the_same_bits() {
         );
     }
 }
+
+/// Dead elements (spalled facets, the M1 set of the M2-only stage) cost no kernel: a stack
+/// whose elements of one set are all dead is not walked in that set, and a lane chunk of
+/// dead elements skips the kernel. Neither may change the pass. On a crushing snapshot,
+/// after passes have written every stack's forces, elements of the most loaded stacks die:
+/// - "M2 only": the whole M1 set, and in the M2 set six whole stacks, the lowest 8 levels
+///   of a seventh (whole chunks of 4 and of 8 lanes) and the lowest 2 of an eighth (a
+///   chunk of dead and alive lanes);
+/// - "spalls": two whole stacks of the M1 set, the top 4 levels of a third in both sets
+///   (the remainders that share a chunk in single precision), the lowest 8 levels of a
+///   fourth in the M2 set and levels 8 and 9 of a fifth in the M1 set (a shared chunk of
+///   dead and alive lanes).
+///
+/// The stacked pass then gives the block-by-block pass's element states (which walk only
+/// the alive elements) bit for bit, and its node forces, energies and stable step to
+/// rounding (they are summed in another order); every dead element keeps its stress,
+/// volume and work.
+#[test]
+fn dead_elements_are_skipped_without_changing_the_pass() {
+    const CELLS: usize = 12;
+    for precision in [Precision::Double, Precision::Single] {
+        let mut s = scenario::parse(&scenario_text(precision.name(), 1), "coarse.toml")
+            .expect("the golden scenario parses");
+        s.solver.precision = precision;
+        let spec = stage_spec(&s, "run", Vec::new()).expect("a stage");
+        let mut patch = build_patch(&spec).expect("the patch builds");
+        assert!(HexBlock::is_stacked(&patch.blocks), "the mesh is stacked");
+        patch.start_plate(-3.0).unwrap();
+        for _ in 0..1500 {
+            patch.step(-3.0).unwrap();
+        }
+        let before = patch.blocks.clone();
+        assert_eq!(before[1].len() % CELLS, 0, "stacks of {CELLS} elements");
+        let stacks = before[1].len() / CELLS;
+        let load = |k: usize| -> f64 {
+            (0..CELLS)
+                .map(|l| -before[0].stress(k * CELLS + l)[2] - before[1].stress(k * CELLS + l)[2])
+                .sum()
+        };
+        let mut by_load: Vec<usize> = (0..stacks).collect();
+        by_load.sort_by(|&a, &b| load(b).total_cmp(&load(a)));
+        // Levels `levels` of the stacks `ks`.
+        let levels = |ks: &[usize], levels: std::ops::Range<usize>| -> Vec<usize> {
+            ks.iter()
+                .flat_map(|&k| levels.clone().map(move |l| k * CELLS + l))
+                .collect()
+        };
+        let b = &by_load;
+        let cases: [(&str, Vec<usize>, Vec<usize>); 2] = [
+            (
+                "M2 only",
+                (0..before[0].len()).collect(),
+                [
+                    levels(&b[..6], 0..CELLS),
+                    levels(&b[6..7], 0..8),
+                    levels(&b[7..8], 0..2),
+                ]
+                .concat(),
+            ),
+            (
+                "spalls",
+                [
+                    levels(&b[..2], 0..CELLS),
+                    levels(&b[2..3], 8..CELLS),
+                    levels(&b[4..5], 8..10),
+                ]
+                .concat(),
+                [levels(&b[2..3], 8..CELLS), levels(&b[3..4], 0..8)].concat(),
+            ),
+        ];
+        let mut params = spec.patch.solver.element;
+        params.precision = precision;
+        for (case, kill0, kill1) in cases {
+            let what = format!("{}, {case}", precision.name());
+            let mut stacked = before.clone();
+            stacked[0].kill_many(&kill0);
+            stacked[1].kill_many(&kill1);
+            let mut reference = stacked.clone();
+            HexBlock::unstack(&mut reference);
+            let pass = |blocks: &mut [HexBlock; 2]| {
+                let mut nodes = patch.nodes.clone();
+                nodes.clear_forces();
+                let step =
+                    HexBlock::compute_pair_forces(blocks, &mut nodes, 3.0e-6, &params, 0.0, 0)
+                        .expect("the pass runs");
+                (step, nodes.fz)
+            };
+            let (step_s, f_s) = pass(&mut stacked);
+            let (step_r, f_r) = pass(&mut reference);
+            let state = |b: &HexBlock, e: usize| {
+                let st = b.stress(e);
+                [st[2], st[4], st[5], b.volume(e), b.work_j(e)].map(f64::to_bits)
+            };
+            let mut loaded = 0;
+            for set in 0..2 {
+                for e in 0..stacked[set].len() {
+                    let (a, r) = (state(&stacked[set], e), state(&reference[set], e));
+                    assert_eq!(
+                        a,
+                        r,
+                        "{what}: set {set} element {e} (alive {}): stacked state {:?} vs block \
+                         by block {:?}",
+                        stacked[set].is_alive(e),
+                        a.map(f64::from_bits),
+                        r.map(f64::from_bits)
+                    );
+                    if !stacked[set].is_alive(e) {
+                        assert_eq!(
+                            a,
+                            state(&before[set], e),
+                            "{what}: a dead element keeps its state"
+                        );
+                    } else if stacked[set].stress(e)[2] < -1.0e5 {
+                        loaded += 1;
+                    }
+                }
+            }
+            assert!(
+                loaded > 20,
+                "{what}: the snapshot must have live elements under load ({loaded} below -0.1 MPa)"
+            );
+            let scale = f_r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(
+                scale > 1.0e3,
+                "{what}: the live elements must load the nodes ({scale} N)"
+            );
+            // (Single precision sums each level's two element forces in `f32` first.)
+            let tol = match precision {
+                Precision::Double => 1e-12,
+                Precision::Single => 1e-6,
+            };
+            for (n, (a, r)) in f_s.iter().zip(&f_r).enumerate() {
+                assert!(
+                    (a - r).abs() <= tol * scale,
+                    "{what}: node {n}: stacked force {a} N vs block by block {r} N"
+                );
+            }
+            for (name, a, r) in [
+                ("internal", step_s.internal_j, step_r.internal_j),
+                ("hourglass", step_s.hourglass_j, step_r.hourglass_j),
+                ("damping", step_s.damping_j, step_r.damping_j),
+            ] {
+                assert!(
+                    (a - r).abs() <= tol * r.abs().max(1e-30),
+                    "{what}: {name} energy of the pass: stacked {a} J vs block by block {r} J"
+                );
+            }
+            assert_eq!(
+                step_s.stable_dt_s.to_bits(),
+                step_r.stable_dt_s.to_bits(),
+                "{what}: stable step {} s vs {} s",
+                step_s.stable_dt_s,
+                step_r.stable_dt_s
+            );
+        }
+    }
+}

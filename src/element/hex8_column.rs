@@ -323,6 +323,26 @@ pub struct ColumnOutput<V> {
     pub inv_dt: V,
 }
 
+impl<V: Lanes> ColumnOutput<V> {
+    /// What the walks use for lanes whose elements are all dead (spalled): zeros and a
+    /// zero volume. A dead lane keeps its state and exerts no force whatever the kernel
+    /// gives, so a chunk of dead elements only need not run the kernel at all.
+    #[inline(always)]
+    pub fn dead(cx: V::Ctx) -> Self {
+        let zero = V::splat(cx, 0.0);
+        ColumnOutput {
+            volume: zero,
+            stress: [zero; 3],
+            work_j: zero,
+            damping_j: zero,
+            hourglass_j: zero,
+            fb: [zero; 4],
+            ft: [zero; 4],
+            inv_dt: zero,
+        }
+    }
+}
+
 #[inline(always)]
 fn dot4<V: Lanes>(cx: V::Ctx, a: &[V::Scalar; 4], b: &[V; 4]) -> V {
     // `(a0 b0 + a1 b1) + (a2 b2 + a3 b3)`: fused in single precision.

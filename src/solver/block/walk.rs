@@ -14,8 +14,13 @@
 //! of its levels ([`LevelSums`]): each level sums its elements stack after stack, so the
 //! sums are the same bits for any lane split (one vector add per energy and chunk, where
 //! adding the lanes one by one in level order made a chain of scalar additions).
+//!
+//! Dead elements (spalled facets, a set a stage leaves out) exert no force and keep their
+//! state, whatever the kernel computes for them: a stack whose elements of a set are all
+//! dead is not walked in that set ([`dead_stack`]), and a chunk of dead elements only does
+//! not run the kernel ([`ColumnOutput::dead`]). The results are the same bits.
 
-use crate::element::{column_element, ColumnFootprint, ColumnInput, ColumnParams};
+use crate::element::{column_element, ColumnFootprint, ColumnInput, ColumnOutput, ColumnParams};
 use crate::lanes::{Ladder, Lanes, Real, MAX_LANES};
 use crate::material::LawLanes;
 
@@ -136,6 +141,10 @@ pub(super) fn walk_stack<L: Ladder>(
     let cells = st.cells;
     let fstride = sink.scratch.len() / 4;
     assert!(fstride > cells, "forces of a stack");
+    if all_dead(set, j0, cells) {
+        dead_stack(cells, sink);
+        return None;
+    }
     let mut carry = [0.0f64; 4];
     let mut k = 0;
     let mut err = None;
@@ -163,6 +172,29 @@ pub(super) fn walk_stack<L: Ladder>(
     debug_assert_eq!(k, cells, "the chunks cover the stack");
     finish(cells, nodes, sink, &carry);
     err
+}
+
+/// Whether every element `j0 + 0..cells` of the set is dead (spalled, or of a set the
+/// stage leaves out).
+#[inline(always)]
+fn all_dead<T: Real>(set: &SetView<'_, T>, j0: usize, cells: usize) -> bool {
+    let dead = T::of(0.0);
+    set.live[j0..j0 + cells].iter().all(|&l| l == dead)
+}
+
+/// A stack of dead elements: no kernel, no node reads. Its elements keep their state and
+/// add nothing to the energies or to the largest inverse step; the forces on its node
+/// levels are zero, so the direct corners get nothing (adding `+0` to a node force never
+/// changes its bits: the forces start at `+0`) and the gathered corners' rows are zeroed,
+/// as the chunks would store them.
+#[inline(always)]
+fn dead_stack(cells: usize, sink: &mut ForceSink<'_>) {
+    let fstride = sink.scratch.len() / 4;
+    for c in 0..4 {
+        if sink.direct & (1 << c) == 0 {
+            sink.scratch[c * fstride..=c * fstride + cells].fill(0.0);
+        }
+    }
 }
 
 /// The top force of the last element onto the top node level of the stack, N.
@@ -204,7 +236,9 @@ pub(super) fn walk_pair<L: Ladder>(
     let n = <L::Wide as Lanes>::N;
     let full = cells / n * n;
     let r = cells - full;
-    if !(pairs && n >= 2 && r > 0 && 2 * r <= n) {
+    // (A set whose elements are all dead here walks alone: no shared chunk for the other.)
+    let one_dead = all_dead(sets[0], j0, cells) || all_dead(sets[1], j0, cells);
+    if !(pairs && n >= 2 && r > 0 && 2 * r <= n) || one_dead {
         let mut err = [None, None];
         for (i, e) in err.iter_mut().enumerate() {
             *e = walk_stack(
@@ -329,14 +363,19 @@ fn pair_chunk<V: Lanes>(
         }
     }
     let live = V::load2_s(cx, &sets[0].live[j0 + k..], &sets[1].live[j0 + k..]);
-    let out = column_element(
-        cx,
-        fp,
-        [&sets[0].params, &sets[1].params],
-        [&sets[0].law, &sets[1].law],
-        &inp,
-        dt,
-    );
+    // Dead (spalled) elements only: no kernel (as in `chunk`).
+    let out = if V::first_false(live.le(zero)) == n {
+        ColumnOutput::dead(cx)
+    } else {
+        column_element(
+            cx,
+            fp,
+            [&sets[0].params, &sets[1].params],
+            [&sets[0].law, &sets[1].law],
+            &inp,
+            dt,
+        )
+    };
     // Lanes `0..m` and `h..h + m` hold elements.
     let one = V::splat(cx, 1.0);
     let used = V::select(
@@ -501,7 +540,13 @@ fn chunk<V: Lanes>(
         }
     }
     let live = V::load_s(cx, &set.live[j0 + k..]);
-    let out = column_element(cx, fp, [&set.params; 2], [&set.law; 2], &inp, dt);
+    // A chunk of dead (spalled) elements only skips the kernel: its lanes keep their
+    // state and add zero forces and energies, as below for any dead lane.
+    let out = if V::first_false(live.le(zero)) == n {
+        ColumnOutput::dead(cx)
+    } else {
+        column_element(cx, fp, [&set.params; 2], [&set.law; 2], &inp, dt)
+    };
     let mut ok = V::and(live.gt(zero), out.volume.gt(zero));
     if m < n {
         ok = V::and(ok, V::lanes_below(cx, m));
