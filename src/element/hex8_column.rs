@@ -31,7 +31,7 @@
 //!   [`Lanes::cbrt`] (no library call).
 
 use super::{Hex8, HOURGLASS_BASE};
-use crate::lanes::{Lanes, Real};
+use crate::lanes::{Lanes, Pair, Real};
 use crate::material::LawLanes;
 
 /// Constants of a column element that stay fixed while its nodes move along z.
@@ -340,6 +340,51 @@ impl<V: Lanes> ColumnOutput<V> {
             ft: [zero; 4],
             inv_dt: zero,
         }
+    }
+}
+
+impl<V: Lanes> ColumnInput<Pair<V>> {
+    /// The inputs of two chunks side by side: `a` in the lower vector, `b` in the upper.
+    #[inline(always)]
+    pub fn pair(a: &ColumnInput<V>, b: &ColumnInput<V>) -> Self {
+        // (Macros, not closures: a closure may be compiled out of line, outside the SIMD
+        // context.)
+        macro_rules! p {
+            ($f:ident, $($i:literal),+) => {
+                [$(Pair(a.$f[$i], b.$f[$i])),+]
+            };
+        }
+        ColumnInput {
+            dz: p!(dz, 0, 1, 2, 3),
+            zs: p!(zs, 0, 1, 2, 3),
+            dv: p!(dv, 0, 1, 2, 3),
+            vs: p!(vs, 0, 1, 2, 3),
+            stress: p!(stress, 0, 1, 2),
+            inv_v0: Pair(a.inv_v0, b.inv_v0),
+            damper: Pair(a.damper, b.damper),
+        }
+    }
+}
+
+impl<V: Lanes> ColumnOutput<Pair<V>> {
+    /// The outputs of the lower and of the upper vector.
+    #[inline(always)]
+    pub fn halves(self) -> (ColumnOutput<V>, ColumnOutput<V>) {
+        macro_rules! half {
+            ($h:tt) => {
+                ColumnOutput {
+                    volume: self.volume.$h,
+                    stress: [self.stress[0].$h, self.stress[1].$h, self.stress[2].$h],
+                    work_j: self.work_j.$h,
+                    damping_j: self.damping_j.$h,
+                    hourglass_j: self.hourglass_j.$h,
+                    fb: [self.fb[0].$h, self.fb[1].$h, self.fb[2].$h, self.fb[3].$h],
+                    ft: [self.ft[0].$h, self.ft[1].$h, self.ft[2].$h, self.ft[3].$h],
+                    inv_dt: self.inv_dt.$h,
+                }
+            };
+        }
+        (half!(0), half!(1))
     }
 }
 

@@ -15,13 +15,19 @@
 //! sums are the same bits for any lane split (one vector add per energy and chunk, where
 //! adding the lanes one by one in level order made a chain of scalar additions).
 //!
+//! Where the two sets of a stack share the lanes of their remainders ([`walk_pair`]),
+//! they also walk their whole chunks side by side: one [`Pair`] of vectors, set 0 in the
+//! lower one, set 1 in the upper one, so that the footprint constants and the chunk's
+//! integer work serve two chunks. Each set reads, computes and stores what its own chunk
+//! would ([`chunk_input`], [`column_element`], [`chunk_output`]): the same bits.
+//!
 //! Dead elements (spalled facets, a set a stage leaves out) exert no force and keep their
 //! state, whatever the kernel computes for them: a stack whose elements of a set are all
 //! dead is not walked in that set ([`dead_stack`]), and a chunk of dead elements only does
 //! not run the kernel ([`ColumnOutput::dead`]). The results are the same bits.
 
 use crate::element::{column_element, ColumnFootprint, ColumnInput, ColumnOutput, ColumnParams};
-use crate::lanes::{Ladder, Lanes, Real, MAX_LANES};
+use crate::lanes::{Ladder, Lanes, Pair, Real, MAX_LANES};
 use crate::material::LawLanes;
 
 use super::states::GroupFields;
@@ -216,7 +222,8 @@ fn finish(cells: usize, nodes: &StackNodes, sink: &mut ForceSink<'_>, carry: &[f
 /// at most half their count in each set and `pairs` (the sets' laws share lanes), the two
 /// remainders share one chunk of the widest lanes: set 0 in the lower half, set 1 in the
 /// upper half (12 elements in 8 single-precision AVX2 lanes: 8 + 8 + one shared chunk
-/// instead of 8 + 4 + 8 + 4).
+/// instead of 8 + 4 + 8 + 4), and the whole chunks of the two sets are walked as pairs
+/// ([`pair_whole_chunk`]).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn walk_pair<L: Ladder>(
@@ -259,24 +266,15 @@ pub(super) fn walk_pair<L: Ladder>(
     let cx = ladder.wide();
     let mut carry = [[0.0f64; 4]; 2];
     let mut err = [None, None];
-    for i in 0..2 {
-        let mut k = 0;
-        err[i] = whole_chunks::<L::Wide>(
-            cx,
-            &mut k,
-            cells,
-            fp,
-            sets[i],
-            j0,
-            &mut st[i],
-            nodes[i],
-            dt,
-            &mut sinks[i],
-            &mut carry[i],
-            &mut lv[i],
-            max_inv_dt,
+    let mut k = 0;
+    while k < full {
+        let e = pair_whole_chunk::<L::Wide>(
+            cx, k, fp, sets, j0, st, nodes, dt, sinks, &mut carry, lv, max_inv_dt,
         );
-        debug_assert_eq!(k, full, "whole chunks up to the remainder");
+        for i in 0..2 {
+            err[i] = err[i].or(e[i]);
+        }
+        k += n;
     }
     let e = pair_chunk::<L::Wide>(
         cx, full, r, fp, sets, j0, st, nodes, dt, sinks, &mut carry, lv, max_inv_dt,
@@ -286,6 +284,54 @@ pub(super) fn walk_pair<L: Ladder>(
         finish(cells, nodes[i], &mut sinks[i], &carry[i]);
     }
     err
+}
+
+/// Whole chunks `k..k + V::N` of both sets of a stack as one [`Pair`] (set 0 the lower
+/// vector, set 1 the upper one): per set the loads, operations and stores of [`chunk`],
+/// so the same bits, with the footprint constants and the chunk's integer work shared.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_whole_chunk<V: Lanes>(
+    cx: V::Ctx,
+    k: usize,
+    fp: &ColumnFootprint<V::Scalar>,
+    sets: [&SetView<'_, V::Scalar>; 2],
+    j0: usize,
+    st: &mut [GroupFields<'_>; 2],
+    nodes: [&StackNodes; 2],
+    dt: f64,
+    sinks: &mut [ForceSink<'_>; 2],
+    carry: &mut [[f64; 4]; 2],
+    lv: &mut [LevelSums<'_>; 2],
+    max_inv_dt: &mut f64,
+) -> [Inversion; 2] {
+    let n = V::N;
+    let zero = V::splat(cx, 0.0);
+    let (i0, l0) = chunk_input::<V>(cx, k, n, sets[0], j0, &st[0], nodes[0]);
+    let (i1, l1) = chunk_input::<V>(cx, k, n, sets[1], j0, &st[1], nodes[1]);
+    let dead = V::first_false(l0.le(zero)) == n && V::first_false(l1.le(zero)) == n;
+    let (o0, o1) = if dead {
+        (ColumnOutput::dead(cx), ColumnOutput::dead(cx))
+    } else {
+        let inp = ColumnInput::pair(&i0, &i1);
+        let out = column_element::<Pair<V>>(
+            cx,
+            fp,
+            [&sets[0].params, &sets[1].params],
+            [&sets[0].law, &sets[1].law],
+            &inp,
+            dt,
+        );
+        out.halves()
+    };
+    let [s0, s1] = st;
+    let [k0, k1] = sinks;
+    let [c0, c1] = carry;
+    let [lv0, lv1] = lv;
+    [
+        chunk_output(cx, k, n, s0, nodes[0], k0, c0, lv0, max_inv_dt, &i0, l0, o0),
+        chunk_output(cx, k, n, s1, nodes[1], k1, c1, lv1, max_inv_dt, &i1, l1, o1),
+    ]
 }
 
 /// Elements `k..k + m` of both sets of a stack in one chunk (`m <= V::N / 2`): set 0 in
@@ -496,8 +542,32 @@ fn chunk<V: Lanes>(
     lv: &mut LevelSums<'_>,
     max_inv_dt: &mut f64,
 ) -> Inversion {
+    let (inp, live) = chunk_input::<V>(cx, k, m, set, j0, st, nodes);
+    // A chunk of dead (spalled) elements only skips the kernel: its lanes keep their
+    // state and add zero forces and energies, as below for any dead lane.
+    let out = if V::first_false(live.le(V::splat(cx, 0.0))) == V::N {
+        ColumnOutput::dead(cx)
+    } else {
+        column_element(cx, fp, [&set.params; 2], [&set.law; 2], &inp, dt)
+    };
+    chunk_output(
+        cx, k, m, st, nodes, sink, carry, lv, max_inv_dt, &inp, live, out,
+    )
+}
+
+/// What the kernel reads of elements `k..k + m` of the stack (`m <= V::N`), and their
+/// live flags (1 alive, 0 dead).
+#[inline(always)]
+fn chunk_input<V: Lanes>(
+    cx: V::Ctx,
+    k: usize,
+    m: usize,
+    set: &SetView<'_, V::Scalar>,
+    j0: usize,
+    st: &GroupFields<'_>,
+    nodes: &StackNodes,
+) -> (ColumnInput<V>, V) {
     let n = V::N;
-    let fstride = sink.scratch.len() / 4;
     let zero = V::splat(cx, 0.0);
     let mut inp = ColumnInput {
         dz: [zero; 4],
@@ -540,13 +610,32 @@ fn chunk<V: Lanes>(
         }
     }
     let live = V::load_s(cx, &set.live[j0 + k..]);
-    // A chunk of dead (spalled) elements only skips the kernel: its lanes keep their
-    // state and add zero forces and energies, as below for any dead lane.
-    let out = if V::first_false(live.le(zero)) == n {
-        ColumnOutput::dead(cx)
-    } else {
-        column_element(cx, fp, [&set.params; 2], [&set.law; 2], &inp, dt)
-    };
+    (inp, live)
+}
+
+/// Stores what the kernel gave (`out`) for elements `k..k + m` of the stack, which read
+/// `inp`: the states, the energies, the forces on the node levels and the largest inverse
+/// step. A dead or inverted element keeps its state and exerts no force; the first
+/// inverted one is returned.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn chunk_output<V: Lanes>(
+    cx: V::Ctx,
+    k: usize,
+    m: usize,
+    st: &mut GroupFields<'_>,
+    nodes: &StackNodes,
+    sink: &mut ForceSink<'_>,
+    carry: &mut [f64; 4],
+    lv: &mut LevelSums<'_>,
+    max_inv_dt: &mut f64,
+    inp: &ColumnInput<V>,
+    live: V,
+    out: ColumnOutput<V>,
+) -> Inversion {
+    let n = V::N;
+    let fstride = sink.scratch.len() / 4;
+    let zero = V::splat(cx, 0.0);
     let mut ok = V::and(live.gt(zero), out.volume.gt(zero));
     if m < n {
         ok = V::and(ok, V::lanes_below(cx, m));
