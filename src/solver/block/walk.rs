@@ -188,6 +188,13 @@ fn all_dead<T: Real>(set: &SetView<'_, T>, j0: usize, cells: usize) -> bool {
     set.live[j0..j0 + cells].iter().all(|&l| l == dead)
 }
 
+/// Whether every lane of a chunk's live flags (1 alive, 0 dead) is dead: then the chunk
+/// skips the kernel ([`ColumnOutput::dead`]).
+#[inline(always)]
+fn all_lanes_dead<V: Lanes>(cx: V::Ctx, live: V) -> bool {
+    V::first_false(live.le(V::splat(cx, 0.0))) == V::N
+}
+
 /// A stack of dead elements: no kernel, no node reads. Its elements keep their state and
 /// add nothing to the energies or to the largest inverse step; the forces on its node
 /// levels are zero, so the direct corners get nothing (adding `+0` to a node force never
@@ -306,10 +313,9 @@ fn pair_whole_chunk<V: Lanes>(
     max_inv_dt: &mut f64,
 ) -> [Inversion; 2] {
     let n = V::N;
-    let zero = V::splat(cx, 0.0);
     let (i0, l0) = chunk_input::<V>(cx, k, n, sets[0], j0, &st[0], nodes[0]);
     let (i1, l1) = chunk_input::<V>(cx, k, n, sets[1], j0, &st[1], nodes[1]);
-    let dead = V::first_false(l0.le(zero)) == n && V::first_false(l1.le(zero)) == n;
+    let dead = all_lanes_dead(cx, l0) && all_lanes_dead(cx, l1);
     let (o0, o1) = if dead {
         (ColumnOutput::dead(cx), ColumnOutput::dead(cx))
     } else {
@@ -410,7 +416,7 @@ fn pair_chunk<V: Lanes>(
     }
     let live = V::load2_s(cx, &sets[0].live[j0 + k..], &sets[1].live[j0 + k..]);
     // Dead (spalled) elements only: no kernel (as in `chunk`).
-    let out = if V::first_false(live.le(zero)) == n {
+    let out = if all_lanes_dead(cx, live) {
         ColumnOutput::dead(cx)
     } else {
         column_element(
@@ -545,7 +551,7 @@ fn chunk<V: Lanes>(
     let (inp, live) = chunk_input::<V>(cx, k, m, set, j0, st, nodes);
     // A chunk of dead (spalled) elements only skips the kernel: its lanes keep their
     // state and add zero forces and energies, as below for any dead lane.
-    let out = if V::first_false(live.le(V::splat(cx, 0.0))) == V::N {
+    let out = if all_lanes_dead(cx, live) {
         ColumnOutput::dead(cx)
     } else {
         column_element(cx, fp, [&set.params; 2], [&set.law; 2], &inp, dt)
