@@ -37,6 +37,18 @@ impl<V: Lanes> Neg for Pair<V> {
     }
 }
 
+/// The lane comparisons of a pair: each half compared with `V`'s comparison.
+macro_rules! compare {
+    ($($f:ident),+) => {
+        $(
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self::Mask {
+                (self.0.$f(o.0), self.1.$f(o.1))
+            }
+        )+
+    };
+}
+
 impl<V: Lanes> Lanes for Pair<V> {
     type Mask = (V::Mask, V::Mask);
     type Ctx = V::Ctx;
@@ -179,26 +191,7 @@ impl<V: Lanes> Lanes for Pair<V> {
     fn cbrt_guess(self) -> Self {
         Pair(self.0.cbrt_guess(), self.1.cbrt_guess())
     }
-    #[inline(always)]
-    fn lt(self, o: Self) -> Self::Mask {
-        (self.0.lt(o.0), self.1.lt(o.1))
-    }
-    #[inline(always)]
-    fn gt(self, o: Self) -> Self::Mask {
-        (self.0.gt(o.0), self.1.gt(o.1))
-    }
-    #[inline(always)]
-    fn le(self, o: Self) -> Self::Mask {
-        (self.0.le(o.0), self.1.le(o.1))
-    }
-    #[inline(always)]
-    fn ge(self, o: Self) -> Self::Mask {
-        (self.0.ge(o.0), self.1.ge(o.1))
-    }
-    #[inline(always)]
-    fn eq(self, o: Self) -> Self::Mask {
-        (self.0.eq(o.0), self.1.eq(o.1))
-    }
+    compare!(lt, gt, le, ge, eq);
     #[inline(always)]
     fn select(m: Self::Mask, a: Self, b: Self) -> Self {
         Pair(V::select(m.0, a.0, b.0), V::select(m.1, a.1, b.1))
