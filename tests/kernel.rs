@@ -206,12 +206,30 @@ fn single_precision_load_record_is_within_half_a_percent_of_double() {
 /// The stacked element pass on every SIMD instruction set this CPU has (AVX-512, AVX2,
 /// plain numbers), both precisions: node forces, energies, stable step and element states
 /// the same bits, on a crushing snapshot of the golden model (capped stresses with shear,
-/// a spall).
+/// a spall), with the golden model's 12 elements per stack and with 10, 15 and 7: stacks
+/// that split into whole chunks and remainders of each lane width in other ways (in 16
+/// single-precision AVX-512 lanes: 8 + 8 and 4 + 4 per set pair for 12, 8 + 8 and a
+/// shared chunk of 2 + 2 for 10, 8 + 8 and a masked 7 + 7 for 15, one shared chunk for 7).
 #[test]
 fn every_simd_level_gives_the_same_bits() {
-    for precision in [Precision::Double, Precision::Single] {
-        let mut s = scenario::parse(&scenario_text(precision.name(), 1), "coarse.toml")
-            .expect("the golden scenario parses");
+    for (layers, per_layer) in [(6, 2), (5, 2), (5, 3), (7, 1)] {
+        for precision in [Precision::Double, Precision::Single] {
+            simd_levels_agree(precision, layers, per_layer);
+        }
+    }
+}
+
+/// [`every_simd_level_gives_the_same_bits`] for one precision and stack height
+/// (`layers * per_layer` elements per stack).
+fn simd_levels_agree(precision: Precision, layers: usize, per_layer: usize) {
+    {
+        let text = scenario_text(precision.name(), 1)
+            .replace("layers = 6\n", &format!("layers = {layers}\n"))
+            .replace(
+                "elements_per_layer = 2\n",
+                &format!("elements_per_layer = {per_layer}\n"),
+            );
+        let mut s = scenario::parse(&text, "coarse.toml").expect("the golden scenario parses");
         s.solver.precision = precision;
         let spec = stage_spec(&s, "run", s.spalls.clone()).expect("a stage");
         let mut patch = build_patch(&spec).expect("the patch builds");
@@ -251,16 +269,23 @@ fn every_simd_level_gives_the_same_bits() {
             loaded > 20,
             "the snapshot must have loaded elements ({loaded})"
         );
+        let cells = layers * per_layer;
+        assert_eq!(
+            patch.blocks[0].len() % cells,
+            0,
+            "stacks of {cells} elements"
+        );
         let (name0, step0, f0, s0) = &results[0];
         for (name, step, f, st) in &results[1..] {
             assert!(
                 step == step0 && f == f0 && st == s0,
-                "{}: {name} differs from {name0} (energies {step:?} vs {step0:?})",
+                "{}, {cells} elements per stack: {name} differs from {name0} (energies \
+                 {step:?} vs {step0:?})",
                 precision.name()
             );
         }
         eprintln!(
-            "{}: levels {:?} agree",
+            "{}, {cells} elements per stack: levels {:?} agree",
             precision.name(),
             results.iter().map(|r| r.0).collect::<Vec<_>>()
         );

@@ -252,6 +252,9 @@ pub(super) fn walk_pair<L: Ladder>(
     let r = cells - full;
     // (A set whose elements are all dead here walks alone: no shared chunk for the other.)
     let one_dead = all_dead(sets[0], j0, cells) || all_dead(sets[1], j0, cells);
+    if pairs && !one_dead && full == 0 && n >= 4 && 2 * cells > n {
+        return walk_pair_halves(ladder, fp, sets, j0, st, nodes, dt, sinks, lv, max_inv_dt);
+    }
     if !(pairs && n >= 2 && r > 0 && 2 * r <= n) || one_dead {
         let mut err = [None, None];
         for (i, e) in err.iter_mut().enumerate() {
@@ -288,6 +291,96 @@ pub(super) fn walk_pair<L: Ladder>(
     );
     for i in 0..2 {
         err[i] = err[i].or(e[i]);
+        finish(cells, nodes[i], &mut sinks[i], &carry[i]);
+    }
+    err
+}
+
+/// Both sets of a stack shorter than the widest lanes (`N / 2 < cells < N`, 12 elements
+/// in 16 single-precision AVX-512 lanes), side by side: chunks of the widest lanes with
+/// `N / 2` elements of each set (set 0 in the lower half, set 1 in the upper one), then the
+/// rest in one shared chunk of the next narrower lanes when it fits in half of them
+/// (12 + 12 elements: one chunk of 16 lanes and one of 8, instead of two of 16 with a
+/// quarter of the lanes idle, and no padded copies of the node runs).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn walk_pair_halves<L: Ladder>(
+    ladder: L,
+    fp: &ColumnFootprint<L::Scalar>,
+    sets: [&SetView<'_, L::Scalar>; 2],
+    j0: usize,
+    st: &mut [GroupFields<'_>; 2],
+    nodes: [&StackNodes; 2],
+    dt: f64,
+    sinks: &mut [ForceSink<'_>; 2],
+    lv: &mut [LevelSums<'_>; 2],
+    max_inv_dt: &mut f64,
+) -> [Inversion; 2] {
+    let cells = st[0].cells;
+    let h = <L::Wide as Lanes>::N / 2;
+    let mut carry = [[0.0f64; 4]; 2];
+    let mut err = [None, None];
+    let mut k = 0;
+    let mut merge = |e: [Inversion; 2]| {
+        for i in 0..2 {
+            err[i] = err[i].or(e[i]);
+        }
+    };
+    while cells - k >= h {
+        merge(pair_chunk::<L::Wide>(
+            ladder.wide(),
+            k,
+            h,
+            fp,
+            sets,
+            j0,
+            st,
+            nodes,
+            dt,
+            sinks,
+            &mut carry,
+            lv,
+            max_inv_dt,
+        ));
+        k += h;
+    }
+    let r = cells - k;
+    if r > 0 {
+        if 2 * r <= <L::Half as Lanes>::N {
+            merge(pair_chunk::<L::Half>(
+                ladder.half(),
+                k,
+                r,
+                fp,
+                sets,
+                j0,
+                st,
+                nodes,
+                dt,
+                sinks,
+                &mut carry,
+                lv,
+                max_inv_dt,
+            ));
+        } else {
+            merge(pair_chunk::<L::Wide>(
+                ladder.wide(),
+                k,
+                r,
+                fp,
+                sets,
+                j0,
+                st,
+                nodes,
+                dt,
+                sinks,
+                &mut carry,
+                lv,
+                max_inv_dt,
+            ));
+        }
+    }
+    for i in 0..2 {
         finish(cells, nodes[i], &mut sinks[i], &carry[i]);
     }
     err
