@@ -209,15 +209,29 @@ impl pulp::NullaryFnOnce for InteriorBlock<'_> {
             n,
             f_row,
         } = self;
-        // w[r][x] = u_r[3 (i0 - 1) - 2 + x], zero outside the row.
-        let mut w = [[0.0f64; WINDOW]; 3];
+        // w[r][x] = u_r[3 (i0 - 1) - 2 + x], zero outside the row: the row itself where
+        // the window lies inside it, a zero-padded copy only at the row's ends (a copy of
+        // a run of unknown length is a call, and vector loads of just-copied values stall).
         let start = 3 * (i0 - 1) as isize - 2;
-        for (wr, r) in w.iter_mut().zip(rows) {
-            let lo = start.max(0) as usize;
-            let hi = (start + WINDOW as isize).min(r.len() as isize) as usize;
-            let at = (lo as isize - start) as usize;
-            wr[at..at + hi - lo].copy_from_slice(&r[lo..hi]);
+        let mut pad = [[0.0f64; WINDOW]; 3];
+        for (wr, r) in pad.iter_mut().zip(rows) {
+            if start < 0 || start + WINDOW as isize > r.len() as isize {
+                let lo = start.max(0) as usize;
+                let hi = (start + WINDOW as isize).min(r.len() as isize) as usize;
+                let at = (lo as isize - start) as usize;
+                wr[at..at + hi - lo].copy_from_slice(&r[lo..hi]);
+            }
         }
+        let window = |i: usize| -> &[f64; WINDOW] {
+            let r = rows[i];
+            if start < 0 || start + WINDOW as isize > r.len() as isize {
+                &pad[i]
+            } else {
+                let lo = start as usize;
+                r[lo..lo + WINDOW].try_into().unwrap()
+            }
+        };
+        let w = [window(0), window(1), window(2)];
         let mut acc = [0.0f64; LANES];
         for tap in 0..TAPS {
             let (ca, cb, cc) = (&conv[0][tap], &conv[1][tap], &conv[2][tap]);

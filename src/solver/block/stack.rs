@@ -572,6 +572,55 @@ fn pair_pass<T: LadderPrecision>(
     (total, first, sums)
 }
 
+/// Adds the stack forces of the shared node columns `cols` to the node forces `fz` (both
+/// sets): each node sums the stacks around its column in the order of the gather lists
+/// (compiled for the CPU's vector instructions: a level run is a few vector adds).
+struct GatherColumns<'a> {
+    st: &'a Layout,
+    forces: &'a [f64],
+    fz: SharedNodes,
+    cols: std::ops::Range<usize>,
+}
+
+impl pulp::NullaryFnOnce for GatherColumns<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn call(self) {
+        let GatherColumns {
+            st,
+            forces,
+            fz,
+            cols,
+        } = self;
+        let (levels, n) = (st.levels, st.set_nodes);
+        for col in cols {
+            if !st.shared[col] {
+                continue;
+            }
+            // SAFETY: after the element pass; the gather chunks are disjoint column runs.
+            let (a, b) = unsafe {
+                (
+                    fz.run(col * levels, levels),
+                    fz.run(n + col * levels, levels),
+                )
+            };
+            for &entry in &st.col_entry[st.col_start[col] as usize..st.col_start[col + 1] as usize]
+            {
+                let (stack, corner) = (entry as usize / 4, entry as usize % 4);
+                let at = |set: usize| ((stack * 2 + set) * 4 + corner) * st.fstride;
+                let (s0, s1) = (&forces[at(0)..][..levels], &forces[at(1)..][..levels]);
+                for (a, s) in a.iter_mut().zip(s0) {
+                    *a += *s;
+                }
+                for (b, s) in b.iter_mut().zip(s1) {
+                    *b += *s;
+                }
+            }
+        }
+    }
+}
+
 /// Adds the stack forces of the shared node columns to the nodes: each node sums the
 /// stacks around its column in the order of the gather lists. Then, if the view
 /// integrates, advances the nodes of every column that no part owns (sums per chunk into
@@ -588,28 +637,12 @@ fn gather<T: Real>(
     let columns = n / levels;
     let job = |(t, out): (usize, &mut NodeSums)| {
         let cols = t * GATHER_COLUMNS..((t + 1) * GATHER_COLUMNS).min(columns);
-        for col in cols.clone() {
-            if !st.shared[col] {
-                continue;
-            }
-            // SAFETY: after the element pass; the gather chunks are disjoint column runs.
-            let (a, b) = unsafe {
-                (
-                    view.fz.run(col * levels, levels),
-                    view.fz.run(n + col * levels, levels),
-                )
-            };
-            for &entry in &st.col_entry[st.col_start[col] as usize..st.col_start[col + 1] as usize]
-            {
-                let (stack, corner) = (entry as usize / 4, entry as usize % 4);
-                let at = |set: usize| ((stack * 2 + set) * 4 + corner) * st.fstride;
-                let (s0, s1) = (&forces[at(0)..][..levels], &forces[at(1)..][..levels]);
-                for l in 0..levels {
-                    a[l] += s0[l];
-                    b[l] += s1[l];
-                }
-            }
-        }
+        level.vectorize(GatherColumns {
+            st,
+            forces,
+            fz: view.fz,
+            cols: cols.clone(),
+        });
         if let Some(int) = &view.integrate {
             // The columns of the chunk that no part owns, as runs of consecutive columns.
             let mut runs = [[0u32; 2]; GATHER_COLUMNS];
