@@ -128,8 +128,10 @@ impl SharedNodes {
 ///
 /// Chunks: as many of each lane type of the ladder as fit, widest first; a remainder of
 /// more than half a type's lanes takes one chunk of that type with the lanes beyond the
-/// stack masked off (12 elements in 16 single-precision lanes). The states, the forces and
-/// the per-element arrays are padded so that such a chunk reads and writes padding only.
+/// stack masked off (15 elements in 16 single-precision lanes), unless whole chunks of the
+/// narrower types of at least 4 lanes cover it (12 in 16: 8 + 4). The states, the forces
+/// and the per-element arrays are padded so that a masked chunk reads and writes padding
+/// only.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn walk_stack<L: Ladder>(
@@ -154,14 +156,20 @@ pub(super) fn walk_stack<L: Ladder>(
     let mut carry = [0.0f64; 4];
     let mut k = 0;
     let mut err = None;
+    // A remainder that whole chunks of the half and quarter lanes cover exactly, with
+    // quarters of at least 4 lanes, takes those instead of one masked chunk of the widest
+    // (12 elements in 16 single-precision AVX-512 lanes: 8 + 4, not 16 with a quarter idle
+    // and padded copies of the node runs).
+    let quarter = <L::Quarter as Lanes>::N;
     macro_rules! chunks {
-        ($v:ty, $cx:expr) => {{
+        ($v:ty, $cx:expr, $may_split:expr) => {{
             let n = <$v as Lanes>::N;
             let e = whole_chunks::<$v>(
                 $cx, &mut k, cells, fp, set, j0, st, nodes, dt, sink, &mut carry, lv, max_inv_dt,
             );
             err = err.or(e);
-            if 2 * (cells - k) > n {
+            let split = $may_split && quarter >= 4 && (cells - k) % quarter == 0;
+            if 2 * (cells - k) > n && !split {
                 let m = cells - k;
                 let e = chunk::<$v>(
                     $cx, k, m, fp, set, j0, st, nodes, dt, sink, &mut carry, lv, max_inv_dt,
@@ -171,10 +179,10 @@ pub(super) fn walk_stack<L: Ladder>(
             }
         }};
     }
-    chunks!(L::Wide, ladder.wide());
-    chunks!(L::Half, ladder.half());
-    chunks!(L::Quarter, ladder.quarter());
-    chunks!(L::One, ladder.one());
+    chunks!(L::Wide, ladder.wide(), true);
+    chunks!(L::Half, ladder.half(), false);
+    chunks!(L::Quarter, ladder.quarter(), false);
+    chunks!(L::One, ladder.one(), false);
     debug_assert_eq!(k, cells, "the chunks cover the stack");
     finish(cells, nodes, sink, &carry);
     err
