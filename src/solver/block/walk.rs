@@ -329,63 +329,27 @@ fn walk_pair_halves<L: Ladder>(
     let mut carry = [[0.0f64; 4]; 2];
     let mut err = [None, None];
     let mut k = 0;
-    let mut merge = |e: [Inversion; 2]| {
-        for i in 0..2 {
-            err[i] = err[i].or(e[i]);
-        }
-    };
+    // One shared chunk of lanes `$v` from level `k`, `$m` elements of each set.
+    macro_rules! shared {
+        ($v:ty, $cx:expr, $m:expr) => {{
+            let e = pair_chunk::<$v>(
+                $cx, k, $m, fp, sets, j0, st, nodes, dt, sinks, &mut carry, lv, max_inv_dt,
+            );
+            for i in 0..2 {
+                err[i] = err[i].or(e[i]);
+            }
+        }};
+    }
     while cells - k >= h {
-        merge(pair_chunk::<L::Wide>(
-            ladder.wide(),
-            k,
-            h,
-            fp,
-            sets,
-            j0,
-            st,
-            nodes,
-            dt,
-            sinks,
-            &mut carry,
-            lv,
-            max_inv_dt,
-        ));
+        shared!(L::Wide, ladder.wide(), h);
         k += h;
     }
     let r = cells - k;
     if r > 0 {
         if 2 * r <= <L::Half as Lanes>::N {
-            merge(pair_chunk::<L::Half>(
-                ladder.half(),
-                k,
-                r,
-                fp,
-                sets,
-                j0,
-                st,
-                nodes,
-                dt,
-                sinks,
-                &mut carry,
-                lv,
-                max_inv_dt,
-            ));
+            shared!(L::Half, ladder.half(), r);
         } else {
-            merge(pair_chunk::<L::Wide>(
-                ladder.wide(),
-                k,
-                r,
-                fp,
-                sets,
-                j0,
-                st,
-                nodes,
-                dt,
-                sinks,
-                &mut carry,
-                lv,
-                max_inv_dt,
-            ));
+            shared!(L::Wide, ladder.wide(), r);
         }
     }
     for i in 0..2 {
