@@ -213,22 +213,19 @@ impl pulp::NullaryFnOnce for InteriorBlock<'_> {
         // the window lies inside it, a zero-padded copy only at the row's ends (a copy of
         // a run of unknown length is a call, and vector loads of just-copied values stall).
         let start = 3 * (i0 - 1) as isize - 2;
+        let outside = rows.map(|r| start < 0 || start + WINDOW as isize > r.len() as isize);
         let mut pad = [[0.0f64; WINDOW]; 3];
-        for (wr, r) in pad.iter_mut().zip(rows) {
-            if start < 0 || start + WINDOW as isize > r.len() as isize {
-                let lo = start.max(0) as usize;
-                let hi = (start + WINDOW as isize).min(r.len() as isize) as usize;
-                let at = (lo as isize - start) as usize;
-                wr[at..at + hi - lo].copy_from_slice(&r[lo..hi]);
-            }
+        for ((wr, r), _) in pad.iter_mut().zip(rows).zip(outside).filter(|(_, o)| *o) {
+            let lo = start.max(0) as usize;
+            let hi = (start + WINDOW as isize).min(r.len() as isize) as usize;
+            let at = (lo as isize - start) as usize;
+            wr[at..at + hi - lo].copy_from_slice(&r[lo..hi]);
         }
         let window = |i: usize| -> &[f64; WINDOW] {
-            let r = rows[i];
-            if start < 0 || start + WINDOW as isize > r.len() as isize {
+            if outside[i] {
                 &pad[i]
             } else {
-                let lo = start as usize;
-                r[lo..lo + WINDOW].try_into().unwrap()
+                rows[i][start as usize..][..WINDOW].try_into().unwrap()
             }
         };
         let w = [window(0), window(1), window(2)];
