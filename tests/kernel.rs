@@ -222,74 +222,77 @@ fn every_simd_level_gives_the_same_bits() {
 /// [`every_simd_level_gives_the_same_bits`] for one precision and stack height
 /// (`layers * per_layer` elements per stack).
 fn simd_levels_agree(precision: Precision, layers: usize, per_layer: usize) {
-    {
-        let text = scenario_text(precision.name(), 1)
-            .replace("layers = 6\n", &format!("layers = {layers}\n"))
-            .replace(
-                "elements_per_layer = 2\n",
-                &format!("elements_per_layer = {per_layer}\n"),
-            );
-        let mut s = scenario::parse(&text, "coarse.toml").expect("the golden scenario parses");
-        s.solver.precision = precision;
-        let spec = stage_spec(&s, "run", s.spalls.clone()).expect("a stage");
-        let mut patch = build_patch(&spec).expect("the patch builds");
-        assert!(HexBlock::is_stacked(&patch.blocks), "the mesh is stacked");
-        patch.start_plate(-3.0).unwrap();
-        for _ in 0..1500 {
-            patch.step(-3.0).unwrap();
-        }
-        let levels = SimdLevel::detect().and_lower();
-        let mut results = Vec::new();
-        for &level in &levels {
-            let mut blocks = patch.blocks.clone();
-            let mut nodes = patch.nodes.clone();
-            nodes.clear_forces();
-            HexBlock::use_simd(&mut blocks, level);
-            let mut params = spec.patch.solver.element;
-            params.precision = precision;
-            let step =
-                HexBlock::compute_pair_forces(&mut blocks, &mut nodes, 3.0e-6, &params, 0.0, 0)
-                    .expect("the pass runs");
-            let states: Vec<u64> = (0..2)
-                .flat_map(|b| {
-                    let blk = &blocks[b];
-                    (0..blk.len()).flat_map(move |e| {
-                        let st = blk.stress(e);
-                        [st[2], st[4], st[5], blk.volume(e), blk.work_j(e)].map(f64::to_bits)
-                    })
+    let text = scenario_text(precision.name(), 1)
+        .replace("layers = 6\n", &format!("layers = {layers}\n"))
+        .replace(
+            "elements_per_layer = 2\n",
+            &format!("elements_per_layer = {per_layer}\n"),
+        );
+    let mut s = scenario::parse(&text, "coarse.toml").expect("the golden scenario parses");
+    let ps = &s.process_surface;
+    assert_eq!(
+        (ps.layers, ps.elements_per_layer),
+        (layers, per_layer),
+        "the scenario has the stack height asked for"
+    );
+    s.solver.precision = precision;
+    let spec = stage_spec(&s, "run", s.spalls.clone()).expect("a stage");
+    let mut patch = build_patch(&spec).expect("the patch builds");
+    assert!(HexBlock::is_stacked(&patch.blocks), "the mesh is stacked");
+    patch.start_plate(-3.0).unwrap();
+    for _ in 0..1500 {
+        patch.step(-3.0).unwrap();
+    }
+    let levels = SimdLevel::detect().and_lower();
+    let mut results = Vec::new();
+    for &level in &levels {
+        let mut blocks = patch.blocks.clone();
+        let mut nodes = patch.nodes.clone();
+        nodes.clear_forces();
+        HexBlock::use_simd(&mut blocks, level);
+        let mut params = spec.patch.solver.element;
+        params.precision = precision;
+        let step = HexBlock::compute_pair_forces(&mut blocks, &mut nodes, 3.0e-6, &params, 0.0, 0)
+            .expect("the pass runs");
+        let states: Vec<u64> = (0..2)
+            .flat_map(|b| {
+                let blk = &blocks[b];
+                (0..blk.len()).flat_map(move |e| {
+                    let st = blk.stress(e);
+                    [st[2], st[4], st[5], blk.volume(e), blk.work_j(e)].map(f64::to_bits)
                 })
-                .collect();
-            let f: Vec<u64> = nodes.fz.iter().map(|x| x.to_bits()).collect();
-            results.push((level.name(), step, f, states));
-        }
-        let loaded = (0..patch.blocks[0].len())
-            .filter(|&e| patch.blocks[0].stress(e)[2] < -1.0e6)
-            .count();
+            })
+            .collect();
+        let f: Vec<u64> = nodes.fz.iter().map(|x| x.to_bits()).collect();
+        results.push((level.name(), step, f, states));
+    }
+    let loaded = (0..patch.blocks[0].len())
+        .filter(|&e| patch.blocks[0].stress(e)[2] < -1.0e6)
+        .count();
+    assert!(
+        loaded > 20,
+        "the snapshot must have loaded elements ({loaded})"
+    );
+    let cells = layers * per_layer;
+    assert_eq!(
+        patch.blocks[0].len() % cells,
+        0,
+        "stacks of {cells} elements"
+    );
+    let (name0, step0, f0, s0) = &results[0];
+    for (name, step, f, st) in &results[1..] {
         assert!(
-            loaded > 20,
-            "the snapshot must have loaded elements ({loaded})"
-        );
-        let cells = layers * per_layer;
-        assert_eq!(
-            patch.blocks[0].len() % cells,
-            0,
-            "stacks of {cells} elements"
-        );
-        let (name0, step0, f0, s0) = &results[0];
-        for (name, step, f, st) in &results[1..] {
-            assert!(
-                step == step0 && f == f0 && st == s0,
-                "{}, {cells} elements per stack: {name} differs from {name0} (energies \
-                 {step:?} vs {step0:?})",
-                precision.name()
-            );
-        }
-        eprintln!(
-            "{}, {cells} elements per stack: levels {:?} agree",
-            precision.name(),
-            results.iter().map(|r| r.0).collect::<Vec<_>>()
+            step == step0 && f == f0 && st == s0,
+            "{}, {cells} elements per stack: {name} differs from {name0} (energies \
+             {step:?} vs {step0:?})",
+            precision.name()
         );
     }
+    eprintln!(
+        "{}, {cells} elements per stack: levels {:?} agree",
+        precision.name(),
+        results.iter().map(|r| r.0).collect::<Vec<_>>()
+    );
 }
 
 /// Dead elements (spalled facets, the M1 set of the M2-only stage) cost no kernel: a stack
